@@ -1,0 +1,47 @@
+cmake_minimum_required(VERSION 3.25)
+project(smbc VERSION 0.1.0 LANGUAGES CXX)
+
+# Dependency direction (DESIGN.md): apps -> vision / sim / calibration -> control.
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(SMBC_WERROR "Treat warnings as errors" OFF)
+option(SMBC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(SMBC_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(SMBC_BUILD_BENCH "Build the Google Benchmark programs" ON)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
+endif()
+
+add_library(smbc_warnings INTERFACE)
+target_compile_options(smbc_warnings INTERFACE -Wall -Wextra -Wpedantic)
+if(SMBC_WERROR)
+  target_compile_options(smbc_warnings INTERFACE -Werror)
+endif()
+if(SMBC_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+
+add_subdirectory(control)
+add_subdirectory(sim)
+add_subdirectory(apps)
+
+if(SMBC_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(SMBC_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,92 @@
+// The whole controller of the paper (Fig. 2), one tick:
+//   1. Perception: F_obs from the ranges (eq. 9).
+//   2. Behaviour layers in priority order (OA over DTG, or the summed-field baseline alone).
+//   3. Arbitration: weights from the claims, phi_ref (eq. 22-23).
+//   4. Velocity reference (eq. 24), zero once the goal is within goal_tolerance.
+//   5. Low-level motion controller to wheel speeds (eq. 2-8).
+// A robot whose pose is not valid gets a zero command and the controller starts afresh.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <span>
+#include <string_view>
+#include <vector>
+
+#include "smbc/control/behaviour.hpp"
+#include "smbc/control/drive_to_goal.hpp"
+#include "smbc/control/motion_controller.hpp"
+#include "smbc/control/obstacle_avoidance.hpp"
+#include "smbc/control/velocity_profile.hpp"
+
+namespace smbc::control {
+
+enum class ControllerKind {
+  Smc,             // the paper plus the distance addition of SPEC-control.md (default)
+  PaperLiteral,    // the paper as printed, with only its errata corrected
+  PotentialField,  // the summed-field baseline
+};
+
+std::optional<ControllerKind> parse_controller_kind(std::string_view name);
+std::string_view to_string(ControllerKind kind);
+
+struct ControllerParams {
+  ControllerKind kind = ControllerKind::Smc;
+  double k_rep = 0.05;          // force units * m^2, gain of eq. 9 (A in the paper)
+  double goal_tolerance = 0.05; // m, the goal is reached within this distance
+  DriveToGoalParams dtg;
+  ObstacleAvoidanceParams oa;
+  VelocityProfileParams velocity;
+  MotionControllerParams motion;
+};
+
+// Throws std::invalid_argument naming the parameter (e.g. "controller.v_max: must be positive").
+void validate(const ControllerParams& params, const RobotConfig& robot);
+
+struct ControlInput {
+  double t = 0.0;   // s, capture time of the observation
+  double dt = 0.0;  // s, control period
+  Pose2 pose;
+  bool pose_valid = true;  // false: the pose is lost, the command is zero
+  Vec2 goal = Vec2::Zero();
+  std::span<const RangeReading> ranges;
+};
+
+// Every intermediate quantity of one tick, for logs and overlays.
+struct ControlTrace {
+  double v_ref = 0.0;     // m/s
+  double phi_ref = 0.0;   // rad
+  double dphi_oa = 0.0;   // rad
+  double dphi_dtg = 0.0;  // rad
+  double a = 0.0;         // weight of OA (eq. 22)
+  double b = 0.0;         // weight of DTG
+  double f_obs = 0.0;     // |F_obs|
+  double min_range = 0.0; // m, +inf when nothing is sensed
+  bool goal_reached = false;
+};
+
+struct ControlOutput {
+  WheelSpeeds wheels;
+  ControlTrace trace;
+};
+
+class Controller {
+ public:
+  Controller(const ControllerParams& params, const RobotConfig& robot);
+
+  ControlOutput step(const ControlInput& in);
+  void reset();
+  const ControllerParams& params() const { return params_; }
+
+ private:
+  ControllerParams params_;
+  RobotConfig robot_;
+  std::vector<std::unique_ptr<Behaviour>> layers_;
+  std::vector<BehaviourOutput> outputs_;
+  std::vector<double> weights_;
+  MotionController motion_;
+  std::optional<double> t_start_;
+  bool reached_ = false;
+};
+
+}  // namespace smbc::control

@@ -1,0 +1,55 @@
+// Obstacle avoidance, OA (paper section III.A, eq. 9, 11-16), and our distance addition.
+//   1. F_obs from the ranges (eq. 9); theta_obs = direction of -F_obs, theta = wrap(phi - theta_obs).
+//   2. Eq. 11 is lost; from eq. 12: F_r = |F| cos theta, F_phi = |F| sin theta.
+//   3. Target theta* = s*pi/2, the obstacle abeam, on the side s = sign(sin theta) it is already
+//      on (kept with hysteresis; dead ahead, the side that turns toward the goal).
+//      Distance addition (SPEC-control.md, not in the print; off in paper-literal): with
+//      p = clamp((d_safe - d_min)/(d_safe - d_stop), 0, 1), theta* = s*(pi/2 + gamma_max*p), and
+//      the claim is max(A, p). The print alone makes |F| cancel, so a robot settles at a fixed
+//      angle to a long wall and drives into it.
+//   4. References F_r_ref = |F| cos theta*, F_phi_ref = |F| sin theta* (eq. 14), one
+//      sliding-mode step per component, b = 1 (eq. 13, 15).
+//   5. theta_OA = atan(-u_r/u_phi) (eq. 16); Delta_phi = wrap_half(theta_OA - theta): eq. 16 prints
+//      phi - theta_OA, which steers into the obstacle (SPEC-control.md). With zero history and
+//      d_r = d_phi the step asks for half of (theta* - theta).
+//   6. Claim: A of eq. 22 from the angle between heading and F_obs.
+#pragma once
+
+#include "smbc/control/arbitration.hpp"
+#include "smbc/control/behaviour.hpp"
+#include "smbc/control/smc.hpp"
+
+namespace smbc::control {
+
+struct ObstacleAvoidanceParams {
+  double d_r = 2.0;                 // 1/s, D_r^OA of eq. 15
+  double d_phi = 2.0;               // 1/s, D_phi^OA of eq. 15
+  WeightShape weight = WeightShape::Cosine;  // shape of A between pi/2 and pi (eq. 22)
+  double side_hysteresis = 0.26;    // |sin theta| below which the chosen side is kept (about 15 deg)
+  bool distance_addition = true;    // false: the paper as printed (errata corrected)
+  double d_safe = 0.4;              // m, range (from the robot's centre) where the addition starts
+  double stop_margin = 0.02;        // m, d_stop = body radius + stop_margin
+  double gamma_max = 1.0471975511965976;  // rad, extra turn away at d_stop (pi/3)
+};
+
+// Step 3: how close the closest obstacle is, 0 at d_safe or beyond, 1 at d_stop or closer.
+double proximity(double min_range, double d_safe, double d_stop);
+
+class ObstacleAvoidance final : public Behaviour {
+ public:
+  explicit ObstacleAvoidance(const ObstacleAvoidanceParams& params) : params_(params) {}
+  std::string_view name() const override { return "oa"; }
+  BehaviourOutput step(const Perception& in) override;
+  void reset() override {
+    r_ = phi_ = {};
+    side_ = 0;
+  }
+  int side() const { return side_; }
+
+ private:
+  ObstacleAvoidanceParams params_;
+  SmcChannel r_, phi_;
+  int side_ = 0;  // s of step 3; 0 = no obstacle in the current encounter
+};
+
+}  // namespace smbc::control

@@ -1,0 +1,36 @@
+// What a behaviour sees in one tick, and the two forces of the paper built from it.
+//   Eq. 9:  F_obs = -k_rep * sum_i r_hat_i / d_i^2 over the rays that hit (r_hat_i: robot to hit).
+//   Eq. 10: F_atr = k_att * d^2 * r_hat (robot to goal).
+// The paper names both gains A and B, which clash with the arbitration weights; here they
+// are k_rep and k_att.
+#pragma once
+
+#include <span>
+
+#include "smbc/control/types.hpp"
+
+namespace smbc::control {
+
+struct ObstacleForce {
+  Vec2 force = Vec2::Zero();  // N (arbitrary force units), world frame
+  double min_range = 0.0;     // m, shortest range that hit; +inf when nothing hit
+  int hits = 0;               // rays that saw something
+};
+
+// Eq. 9. Ranges below min_distance count as min_distance so that a touching ray stays finite.
+ObstacleForce obstacle_force(std::span<const RangeReading> ranges, double heading, double k_rep,
+                             double min_distance = 1e-3);
+
+// Eq. 10.
+Vec2 attractive_force(const Vec2& position, const Vec2& goal, double k_att);
+
+struct Perception {
+  double t = 0.0;   // s, time of the observation
+  double dt = 0.0;  // s, control period
+  Pose2 pose;
+  Vec2 goal = Vec2::Zero();
+  RobotConfig robot;
+  ObstacleForce obstacles;
+};
+
+}  // namespace smbc::control

@@ -1,0 +1,34 @@
+// Kinematics of the differential-drive agent (paper section II.A).
+//   1. Wheels to body velocity: v = (v_R + v_L)/2, omega = (v_R - v_L)/L (eq. 1).
+//   2. Controls u1 = v_R + v_L, u2 = v_R - v_L, so r_dot = u1/2, phi_dot = u2/L (eq. 5).
+//   3. Back to wheels (eq. 8, sign erratum corrected, see below).
+//   4. Exact integration of a constant (v, omega) over one step (arc of a circle).
+#pragma once
+
+#include "smbc/control/types.hpp"
+
+namespace smbc::control {
+
+struct BodyVelocity {
+  double v = 0.0;      // m/s
+  double omega = 0.0;  // rad/s
+};
+
+// Eq. 1.
+BodyVelocity body_velocity(const WheelSpeeds& w, double axle_length);
+
+// Eq. 5: u1 = v_R + v_L, u2 = v_R - v_L.
+struct WheelControls {
+  double u1 = 0.0;  // m/s
+  double u2 = 0.0;  // m/s
+};
+WheelControls controls_from_wheels(const WheelSpeeds& w);
+
+// Eq. 8 prints v_L = (u2 - u1)/2, which inverts the sign of the left wheel; the inverse of
+// the definitions of eq. 5 is v_R = (u1 + u2)/2, v_L = (u1 - u2)/2.
+WheelSpeeds wheels_from_controls(const WheelControls& u);
+
+// Integrates eq. 1 over dt with (v, omega) constant: an arc, exact, no drift for straight runs.
+Pose2 integrate_pose(const Pose2& q, const BodyVelocity& vel, double dt);
+
+}  // namespace smbc::control

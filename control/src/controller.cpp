@@ -1,0 +1,156 @@
+#include "smbc/control/controller.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "smbc/control/angle.hpp"
+#include "smbc/control/arbitration.hpp"
+#include "smbc/control/potential_field.hpp"
+
+namespace smbc::control {
+
+std::optional<ControllerKind> parse_controller_kind(std::string_view name) {
+  if (name == "smc") return ControllerKind::Smc;
+  if (name == "paper-literal") return ControllerKind::PaperLiteral;
+  if (name == "potential-field") return ControllerKind::PotentialField;
+  return std::nullopt;
+}
+
+std::string_view to_string(ControllerKind kind) {
+  switch (kind) {
+    case ControllerKind::PaperLiteral:
+      return "paper-literal";
+    case ControllerKind::PotentialField:
+      return "potential-field";
+    case ControllerKind::Smc:
+      break;
+  }
+  return "smc";
+}
+
+namespace {
+
+void require(bool ok, const char* name, const char* what, double value) {
+  if (!ok) throw std::invalid_argument(std::string(name) + ": " + what + ", got " + std::to_string(value));
+}
+void positive(const char* name, double v) { require(std::isfinite(v) && v > 0.0, name, "must be a positive number", v); }
+void non_negative(const char* name, double v) {
+  require(std::isfinite(v) && v >= 0.0, name, "must be a non-negative number", v);
+}
+
+}  // namespace
+
+void validate(const ControllerParams& p, const RobotConfig& r) {
+  positive("robot.axle_length", r.axle_length);
+  positive("robot.wheel_radius", r.wheel_radius);
+  positive("robot.body_radius", r.body_radius);
+  positive("robot.max_wheel_speed", r.max_wheel_speed);
+  positive("robot.max_wheel_accel", r.max_wheel_accel);
+  positive("controller.k_rep", p.k_rep);
+  positive("controller.goal_tolerance", p.goal_tolerance);
+  positive("controller.k_att", p.dtg.k_att);
+  non_negative("controller.dtg_d_r", p.dtg.d_r);
+  non_negative("controller.dtg_d_phi", p.dtg.d_phi);
+  non_negative("controller.oa_d_r", p.oa.d_r);
+  non_negative("controller.oa_d_phi", p.oa.d_phi);
+  require(std::isfinite(p.oa.side_hysteresis) && p.oa.side_hysteresis >= 0.0 && p.oa.side_hysteresis < 1.0,
+          "controller.side_hysteresis", "must be in [0, 1)", p.oa.side_hysteresis);
+  positive("controller.d_safe", p.oa.d_safe);
+  non_negative("controller.stop_margin", p.oa.stop_margin);
+  require(p.oa.d_safe > r.body_radius + p.oa.stop_margin, "controller.d_safe",
+          "must exceed robot.body_radius + controller.stop_margin", p.oa.d_safe);
+  non_negative("controller.gamma_max_deg", rad_to_deg(p.oa.gamma_max));
+  require(p.oa.gamma_max <= std::numbers::pi / 2.0, "controller.gamma_max_deg", "must be at most 90",
+          rad_to_deg(p.oa.gamma_max));
+  positive("controller.v_max", p.velocity.v_max);
+  require(p.velocity.v_max <= r.max_wheel_speed, "controller.v_max", "must not exceed robot.max_wheel_speed",
+          p.velocity.v_max);
+  positive("controller.accel", p.velocity.accel);
+  require(std::isfinite(p.velocity.obstacle_min_scale) && p.velocity.obstacle_min_scale > 0.0 &&
+              p.velocity.obstacle_min_scale <= 1.0,
+          "controller.obstacle_min_scale", "must be in (0, 1]", p.velocity.obstacle_min_scale);
+  non_negative("controller.motion_d_r", p.motion.d_r);
+  non_negative("controller.motion_d_phi", p.motion.d_phi);
+  positive("controller.lookahead", p.motion.lookahead);
+  positive("controller.max_ref_error", p.motion.max_ref_error);
+}
+
+namespace {
+
+ControllerParams effective(ControllerParams p) {
+  if (p.kind == ControllerKind::PaperLiteral) {
+    p.oa.distance_addition = false;
+    p.velocity.obstacle_min_scale = 1.0;
+  }
+  return p;
+}
+
+}  // namespace
+
+Controller::Controller(const ControllerParams& params, const RobotConfig& robot)
+    : params_(effective(params)), robot_(robot), motion_(params_.motion, robot) {
+  if (params_.kind == ControllerKind::PotentialField) {
+    layers_.push_back(std::make_unique<PotentialField>(params_.dtg.k_att));
+  } else {
+    layers_.push_back(std::make_unique<ObstacleAvoidance>(params_.oa));
+    layers_.push_back(std::make_unique<DriveToGoal>(params_.dtg));
+  }
+  outputs_.resize(layers_.size());
+  weights_.resize(layers_.size());
+}
+
+void Controller::reset() {
+  for (auto& layer : layers_) layer->reset();
+  motion_.reset();
+  t_start_.reset();
+  reached_ = false;
+}
+
+ControlOutput Controller::step(const ControlInput& in) {
+  ControlOutput out;
+  if (!in.pose_valid) {
+    // Never guess: a lost robot stops, and starts afresh when it is seen again.
+    reset();
+    return out;
+  }
+  if (!t_start_) t_start_ = in.t;
+
+  const Perception per{in.t, in.dt, in.pose, in.goal, robot_,
+                       obstacle_force(in.ranges, in.pose.yaw, params_.k_rep)};
+  out.trace.f_obs = per.obstacles.force.norm();
+  out.trace.min_range = per.obstacles.min_range;
+
+  const double goal_distance = (in.goal - in.pose.position()).norm();
+  if (goal_distance < params_.goal_tolerance) reached_ = true;
+  out.trace.goal_reached = reached_;
+  out.trace.phi_ref = in.pose.yaw;
+  if (reached_) {
+    motion_.reset();
+    return out;
+  }
+
+  for (std::size_t i = 0; i < layers_.size(); ++i) outputs_[i] = layers_[i]->step(per);
+  arbitration_weights(outputs_, weights_);
+  out.trace.phi_ref = arbitrate(in.pose.yaw, outputs_, weights_);  // eq. 23
+  for (std::size_t i = 0; i < layers_.size(); ++i) {
+    if (layers_[i]->name() == "oa") {
+      out.trace.dphi_oa = outputs_[i].dphi;
+      out.trace.a = weights_[i];
+    } else if (layers_[i]->name() == "dtg") {
+      out.trace.dphi_dtg = outputs_[i].dphi;
+      out.trace.b = weights_[i];
+    }
+  }
+
+  double v_ref = velocity_reference(params_.velocity, in.t - *t_start_, goal_distance);  // eq. 24
+  if (params_.velocity.obstacle_min_scale < 1.0) {
+    const double p = proximity(per.obstacles.min_range, params_.oa.d_safe, robot_.body_radius + params_.oa.stop_margin);
+    v_ref *= 1.0 - (1.0 - params_.velocity.obstacle_min_scale) * p;
+  }
+  out.trace.v_ref = v_ref;
+  out.wheels = motion_.step(in.pose, v_ref, out.trace.phi_ref, in.dt);
+  return out;
+}
+
+}  // namespace smbc::control
