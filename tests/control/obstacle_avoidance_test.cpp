@@ -1,0 +1,127 @@
+#include "smbc/control/obstacle_avoidance.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "smbc/control/angle.hpp"
+
+using namespace smbc::control;
+
+namespace {
+
+// One ray hitting at `bearing` (robot frame), range d.
+Perception with_obstacle(double yaw, double bearing, double d, Vec2 goal = {10, 0}) {
+  Perception p;
+  p.dt = 0.02;
+  p.pose = {0, 0, yaw};
+  p.goal = goal;
+  const RangeReading r{bearing, d, true};
+  p.obstacles = obstacle_force(std::span<const RangeReading>(&r, 1), yaw, 1.0);
+  return p;
+}
+
+ObstacleAvoidanceParams literal(double D) {
+  ObstacleAvoidanceParams p;
+  p.d_r = p.d_phi = D;
+  p.distance_addition = false;
+  return p;
+}
+
+}  // namespace
+
+// SPEC-control.md: zero history, D_r = D_phi, s = +1: theta_OA = pi/4 + theta/2 (mod pi), so the
+// step halves the distance of theta to pi/2 (obstacle abeam).
+TEST(ObstacleAvoidance, FirstStepHalvesTheWayToAbeam) {
+  std::mt19937_64 rng(4);
+  std::uniform_real_distribution<double> theta_u(0.3, M_PI - 0.3), D(0.0, 10.0);
+  for (int i = 0; i < 300; ++i) {
+    ObstacleAvoidance oa(literal(D(rng)));
+    const double theta = theta_u(rng);  // sin(theta) > 0.29: s = +1
+    // theta = phi - theta_obs; heading 0, obstacle seen at bearing -theta.
+    const Perception p = with_obstacle(0.0, -theta, 0.5);
+    const BehaviourOutput out = oa.step(p);
+    EXPECT_EQ(oa.side(), 1);
+    EXPECT_NEAR(out.dphi, (M_PI / 2 - theta) / 2.0, 1e-9) << "theta=" << theta;
+  }
+}
+
+TEST(ObstacleAvoidance, SideFollowsTheObstacleAndTurnsAway) {
+  // Obstacle ahead-left (bearing +30 deg): theta = -30 deg, s = -1, the robot turns right (dphi < 0).
+  ObstacleAvoidance oa(literal(2.0));
+  const BehaviourOutput out = oa.step(with_obstacle(0.0, 0.5, 0.5));
+  EXPECT_EQ(oa.side(), -1);
+  EXPECT_LT(out.dphi, 0.0);
+  EXPECT_NEAR(out.dphi, (-M_PI / 2 - (-0.5)) / 2.0, 1e-9);
+}
+
+TEST(ObstacleAvoidance, DeadAheadTurnsTowardTheGoal) {
+  // Obstacle dead ahead; goal up-left: the robot turns left (obstacle kept on its right, s = +1).
+  ObstacleAvoidance left(literal(2.0));
+  EXPECT_GT(left.step(with_obstacle(0.0, 0.0, 0.5, {5.0, 3.0})).dphi, 0.0);
+  EXPECT_EQ(left.side(), 1);
+  ObstacleAvoidance right(literal(2.0));
+  EXPECT_LT(right.step(with_obstacle(0.0, 0.0, 0.5, {5.0, -3.0})).dphi, 0.0);
+  EXPECT_EQ(right.side(), -1);
+}
+
+TEST(ObstacleAvoidance, SideHasHysteresis) {
+  ObstacleAvoidance oa(literal(2.0));
+  oa.step(with_obstacle(0.0, -1.0, 0.5));  // clearly on the right: s = +1
+  ASSERT_EQ(oa.side(), 1);
+  oa.step(with_obstacle(0.0, 0.1, 0.5));  // slightly left, inside the dead band: s kept
+  EXPECT_EQ(oa.side(), 1);
+  oa.step(with_obstacle(0.0, 0.6, 0.5));  // clearly left: s flips
+  EXPECT_EQ(oa.side(), -1);
+}
+
+TEST(ObstacleAvoidance, NothingSensedClaimsNothingAndResets) {
+  ObstacleAvoidance oa({});
+  oa.step(with_obstacle(0.0, 0.3, 0.5));
+  Perception empty;
+  empty.dt = 0.02;
+  const BehaviourOutput out = oa.step(empty);
+  EXPECT_EQ(out.claim, 0.0);
+  EXPECT_EQ(out.dphi, 0.0);
+  EXPECT_EQ(oa.side(), 0);
+}
+
+// The distance addition: theta* = s (pi/2 + gamma_max p); the first step still asks for half of
+// (theta* - theta), and the claim is at least p.
+TEST(ObstacleAvoidance, DistanceAdditionTurnsAwayWhenClose) {
+  ObstacleAvoidanceParams prm;
+  prm.d_r = prm.d_phi = 3.0;
+  Perception p = with_obstacle(0.0, -1.2, 0.16);  // d_stop = 0.1 + 0.02 = 0.12, d_safe = 0.4
+  p.robot.body_radius = 0.1;
+  const double prox = proximity(0.16, prm.d_safe, 0.12);
+  EXPECT_NEAR(prox, (0.4 - 0.16) / (0.4 - 0.12), 1e-12);
+  ObstacleAvoidance oa(prm);
+  const BehaviourOutput out = oa.step(p);
+  const double target = M_PI / 2 + prm.gamma_max * prox;
+  EXPECT_NEAR(out.dphi, wrap_half((target - 1.2) / 2.0), 1e-9);
+  EXPECT_GE(out.claim, prox);
+  // Far away the addition is inert: same as the literal reading.
+  ObstacleAvoidance far(prm), lit(literal(3.0));
+  Perception q = with_obstacle(0.0, -1.2, 0.7);
+  EXPECT_NEAR(far.step(q).dphi, lit.step(q).dphi, 1e-12);
+}
+
+TEST(ObstacleAvoidance, Proximity) {
+  EXPECT_DOUBLE_EQ(proximity(0.5, 0.4, 0.12), 0.0);
+  EXPECT_DOUBLE_EQ(proximity(0.1, 0.4, 0.12), 1.0);
+  EXPECT_NEAR(proximity(0.26, 0.4, 0.12), 0.5, 1e-12);
+}
+
+TEST(ObstacleForce, Eq9PointsAwayAndFallsWithDistanceSquared) {
+  const std::vector<RangeReading> r{{0.0, 0.5, true}, {M_PI / 2, 0.8, false}};
+  const ObstacleForce f = obstacle_force(r, 0.0, 2.0);
+  // One hit ahead at 0.5 m: F = -2 / 0.25 * (1, 0) = (-8, 0).
+  EXPECT_NEAR(f.force.x(), -8.0, 1e-12);
+  EXPECT_NEAR(f.force.y(), 0.0, 1e-12);
+  EXPECT_EQ(f.hits, 1);
+  EXPECT_DOUBLE_EQ(f.min_range, 0.5);
+  const std::vector<RangeReading> r2{{0.0, 1.0, true}};
+  EXPECT_NEAR(obstacle_force(r2, 0.0, 2.0).force.norm(), 8.0 / 4.0, 1e-12);
+}
