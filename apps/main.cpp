@@ -1,1 +1,32 @@
-int main() { return 0; }
+// smbc: the command line. Thin: parse, wire, report. Exit codes: 0 done, 2 bad input
+// (arguments or files), 1 runtime failure. Errors print one line: "smbc: error: ...".
+#include <CLI/CLI.hpp>
+#include <iostream>
+
+#include "errors.hpp"
+#include "sim_command.hpp"
+#include "smbc/sim/yaml_reader.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"smbc: sliding-mode behaviour control for differential-drive robots"};
+  app.require_subcommand(1);
+  smbc::apps::add_sim_command(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::Success& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "smbc: error: " << e.what() << "\n";
+    return 2;
+  } catch (const smbc::sim::ConfigError& e) {
+    std::cerr << "smbc: error: " << e.what() << "\n";
+    return 2;
+  } catch (const smbc::apps::UsageError& e) {
+    std::cerr << "smbc: error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "smbc: error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,43 @@
+#include "output.hpp"
+
+#include <stdexcept>
+#include <system_error>
+#include <unistd.h>
+
+#include "errors.hpp"
+
+namespace smbc::apps {
+
+AtomicFile::AtomicFile(std::filesystem::path target)
+    : target_(std::move(target)), temp_(target_.string() + ".tmp" + std::to_string(::getpid())) {
+  out_.open(temp_, std::ios::binary | std::ios::trunc);
+  if (!out_) throw UsageError("cannot write '" + target_.string() + "'");
+}
+
+AtomicFile::~AtomicFile() {
+  if (!committed_) {
+    out_.close();
+    std::error_code ec;
+    std::filesystem::remove(temp_, ec);
+  }
+}
+
+void AtomicFile::commit() {
+  out_.flush();
+  const bool ok = bool(out_);
+  out_.close();
+  if (!ok) throw std::runtime_error("write to '" + target_.string() + "' failed");
+  std::filesystem::rename(temp_, target_);
+  committed_ = true;
+}
+
+void make_output_dir(const std::filesystem::path& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec || !std::filesystem::is_directory(dir))
+    throw UsageError("argument --out: cannot create folder '" + dir.string() + "': " +
+                     (ec ? ec.message() : std::string("not a folder")));
+  if (::access(dir.c_str(), W_OK) != 0) throw UsageError("argument --out: folder '" + dir.string() + "' is not writable");
+}
+
+}  // namespace smbc::apps

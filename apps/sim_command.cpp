@@ -1,0 +1,130 @@
+#include "sim_command.hpp"
+
+#include <cmath>
+#include <iomanip>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "errors.hpp"
+#include "output.hpp"
+#include "smbc/control/angle.hpp"
+#include "smbc/sim/simulation.hpp"
+#include "smbc/sim/trajectory_plot.hpp"
+
+namespace smbc::apps {
+
+namespace {
+
+struct SimOptions {
+  std::string scenario;
+  std::string controller;
+  std::string out = "out/sim";
+  std::vector<double> start;
+  std::vector<double> goal;
+  std::optional<std::int64_t> seed;
+};
+
+void write_csv_row(std::ostream& o, const sim::TickRecord& r) {
+  const auto& tr = r.trace;
+  o << r.t << ',' << r.robot << ',' << r.pose.x << ',' << r.pose.y << ',' << r.pose.yaw << ',' << r.velocity.v << ','
+    << r.velocity.omega << ',' << r.command.right << ',' << r.command.left << ',' << tr.v_ref << ',' << tr.phi_ref
+    << ',' << tr.dphi_oa << ',' << tr.dphi_dtg << ',' << tr.a << ',' << tr.b << ',' << tr.f_obs << ','
+    << tr.min_range << ',' << r.clearance << '\n';
+}
+
+void run_sim(const SimOptions& o) {
+  sim::Scenario sc = sim::load_scenario(o.scenario);
+  if (!o.controller.empty()) {
+    const auto kind = control::parse_controller_kind(o.controller);
+    if (!kind) throw UsageError("argument --controller: must be smc, paper-literal or potential-field, got '" +
+                                o.controller + "'");
+    sc.controller.kind = *kind;
+  }
+  if (!o.start.empty()) {
+    if (o.start.size() != 3 || !std::isfinite(o.start[0]) || !std::isfinite(o.start[1]) || !std::isfinite(o.start[2]))
+      throw UsageError("argument --start: expected x,y,yaw_deg (three finite numbers)");
+    sc.robots[0].start = {o.start[0], o.start[1], control::wrap_angle(control::deg_to_rad(o.start[2]))};
+    sc.robots[0].start_key = "--start";
+  }
+  if (!o.goal.empty()) {
+    if (o.goal.size() != 2 || !std::isfinite(o.goal[0]) || !std::isfinite(o.goal[1]))
+      throw UsageError("argument --goal: expected x,y (two finite numbers)");
+    sc.robots[0].goal = {o.goal[0], o.goal[1]};
+    sc.robots[0].goal_key = "--goal";
+  }
+  if (o.seed) {
+    if (*o.seed < 0) throw UsageError("argument --seed: must not be negative");
+    sc.seed = static_cast<std::uint64_t>(*o.seed);
+  }
+  sim::validate_scenario(sc);
+
+  const std::filesystem::path dir(o.out);
+  make_output_dir(dir);
+  AtomicFile log(dir / "log.csv");
+  std::ostream& csv = log.stream();
+  csv << std::setprecision(9);
+  csv << "t,robot,x,y,yaw,v,omega,v_R,v_L,v_ref,phi_ref,dphi_oa,dphi_dtg,A,B,f_obs,min_range,clearance\n";
+  std::vector<std::vector<sim::PathSample>> paths(sc.robots.size());
+  sim::Simulation simulation(sc);
+  const sim::SimResult res = simulation.run([&](const sim::TickRecord& r) {
+    write_csv_row(csv, r);
+    paths[r.robot].push_back({r.pose.position(), r.trace.a});
+  });
+  for (std::size_t i = 0; i < sc.robots.size(); ++i)
+    paths[i].push_back({simulation.robots()[i].pose().position(), 0.0});
+
+  nlohmann::json summary;
+  summary["scenario"] = sc.name;
+  summary["controller"] = std::string(control::to_string(sc.controller.kind));
+  summary["seed"] = sc.seed;
+  summary["dt_s"] = sc.dt;
+  summary["end_time_s"] = res.end_time;
+  summary["all_reached"] = res.all_reached();
+  summary["any_collision"] = res.any_collision();
+  summary["robots"] = nlohmann::json::array();
+  for (std::size_t i = 0; i < res.robots.size(); ++i) {
+    const auto& r = res.robots[i];
+    summary["robots"].push_back({{"name", sc.robots[i].name},
+                                 {"reached", r.reached},
+                                 {"collided", r.collided},
+                                 {"time_s", r.time_s},
+                                 {"path_length_m", r.path_length_m},
+                                 {"min_clearance_m", r.min_clearance_m}});
+  }
+  AtomicFile sum(dir / "summary.json");
+  sum.stream() << summary.dump(2) << "\n";
+
+  std::string caption = sc.name + " | " + std::string(control::to_string(sc.controller.kind)) + " | " +
+                        (res.all_reached() ? "reached" : "not reached") +
+                        (res.any_collision() ? ", collision" : "") + " | t = " + std::to_string(res.end_time).substr(0, 5) +
+                        " s | path: green DTG, magenta OA";
+  const cv::Mat fig = sim::plot_trajectories(sc, paths, res.end_time, caption);
+  const std::filesystem::path png = dir / "trajectory.png";
+  const std::filesystem::path png_tmp = dir / ".trajectory.tmp.png";
+  if (!cv::imwrite(png_tmp.string(), fig)) throw std::runtime_error("cannot write '" + png.string() + "'");
+
+  log.commit();
+  sum.commit();
+  std::filesystem::rename(png_tmp, png);
+  std::cout << sc.name << " [" << control::to_string(sc.controller.kind) << "]: "
+            << (res.all_reached() ? "all reached" : "not all reached")
+            << (res.any_collision() ? ", collision" : ", no collision") << ", t = " << res.end_time << " s -> "
+            << dir.string() << "\n";
+}
+
+}  // namespace
+
+void add_sim_command(CLI::App& app) {
+  auto opts = std::make_shared<SimOptions>();
+  CLI::App* sub = app.add_subcommand("sim", "Run a scenario in the simulator; write log.csv, summary.json, trajectory.png");
+  sub->add_option("scenario", opts->scenario, "Scenario YAML file")->required();
+  sub->add_option("--controller", opts->controller, "smc | paper-literal | potential-field (default: the scenario's)");
+  sub->add_option("--out", opts->out, "Output folder")->capture_default_str();
+  sub->add_option("--start", opts->start, "Start of the first robot: x,y,yaw_deg")->delimiter(',')->expected(3);
+  sub->add_option("--goal", opts->goal, "Goal of the first robot: x,y")->delimiter(',')->expected(2);
+  sub->add_option("--seed", opts->seed, "Seed for sensor and plant noise");
+  sub->callback([opts] { run_sim(*opts); });
+}
+
+}  // namespace smbc::apps

@@ -1,0 +1,55 @@
+// A scenario: the world, the robots with their starts and goals, the controller, the sensor,
+// the time step, the duration and the seed. Read from YAML (datasets/README.md gives the
+// format); this file is the only place that maps scenario files onto the parameter structs.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "smbc/control/controller.hpp"
+#include "smbc/sim/diff_drive.hpp"
+#include "smbc/sim/range_sensor.hpp"
+#include "smbc/sim/world.hpp"
+#include "smbc/sim/yaml_reader.hpp"
+
+namespace smbc::sim {
+
+struct RobotSpec {
+  std::string name;
+  control::Pose2 start;
+  control::Vec2 goal = control::Vec2::Zero();
+  control::RobotConfig config;
+  DiffDriveNoise noise;
+  // Where start and goal came from, for error messages: a key path such as "robots[0].start",
+  // or a command-line argument such as "--start".
+  std::string start_key;
+  std::string goal_key;
+};
+
+struct Scenario {
+  std::string name;
+  std::string description;
+  double dt = 0.02;        // s, control and simulation period
+  double duration = 60.0;  // s, the run stops here if a robot is still on its way
+  std::uint64_t seed = 1;  // seeds sensor and plant noise
+  World world;
+  control::ControllerParams controller;
+  RangeSensorParams sensor;
+  std::vector<RobotSpec> robots;
+  std::string source;  // the file it was read from, for error messages
+};
+
+// Reads and validates a scenario file; throws ConfigError with file, key and problem.
+Scenario load_scenario(const std::filesystem::path& file);
+
+// The parts of a scenario file's "controller" and "robot" maps, reusable by other configs.
+control::ControllerParams read_controller_params(MapReader& r, control::ControllerParams base = {});
+control::RobotConfig read_robot_config(MapReader& r, control::RobotConfig base = {});
+
+// Checks that depend on the whole scenario (starts free, goals inside the arena and free,
+// limits consistent). Errors name RobotSpec::start_key / goal_key. Throws ConfigError.
+void validate_scenario(const Scenario& s);
+
+}  // namespace smbc::sim

@@ -1,0 +1,73 @@
+// The closed loop in the simulator, one tick for every robot:
+//   1. Sense: the range sensor reads the world at time t; the other robots are obstacles.
+//   2. Control: the controller turns pose, goal and ranges into wheel speeds and a trace.
+//   3. Act: every plant integrates its command over dt (all robots move together).
+//   4. Judge: a robot whose body touches an obstacle has collided and stops; one within the goal
+//      tolerance has arrived and stops; the run ends when all have stopped or at the duration.
+#pragma once
+
+#include <functional>
+#include <random>
+#include <vector>
+
+#include "smbc/control/controller.hpp"
+#include "smbc/sim/diff_drive.hpp"
+#include "smbc/sim/scenario.hpp"
+
+namespace smbc::sim {
+
+struct TickRecord {
+  double t = 0.0;  // s, time of the observation the command was computed from
+  std::size_t robot = 0;
+  control::Pose2 pose;
+  control::BodyVelocity velocity;  // applied during the previous period
+  control::WheelSpeeds command;
+  control::ControlTrace trace;
+  double clearance = 0.0;  // m, body surface to the nearest obstacle
+};
+
+struct RobotResult {
+  bool reached = false;
+  bool collided = false;
+  double time_s = 0.0;         // s, until arrival, collision or the end of the run
+  double path_length_m = 0.0;  // m
+  double min_clearance_m = 0.0;
+};
+
+struct SimResult {
+  std::vector<RobotResult> robots;
+  double end_time = 0.0;  // s
+  bool all_reached() const;
+  bool any_collision() const;
+};
+
+class Simulation {
+ public:
+  explicit Simulation(const Scenario& scenario);
+
+  // Runs to the end; `on_tick` (optional) sees every robot's record of every tick.
+  SimResult run(const std::function<void(const TickRecord&)>& on_tick = {});
+
+  // One tick for all robots; false when the run is over.
+  bool step(const std::function<void(const TickRecord&)>& on_tick = {});
+
+  double time() const { return t_; }
+  const std::vector<DiffDrive>& robots() const { return plants_; }
+  const SimResult& result() const { return result_; }
+  const Scenario& scenario() const { return scenario_; }
+
+ private:
+  std::vector<Circle> others(std::size_t self) const;
+
+  Scenario scenario_;
+  std::vector<DiffDrive> plants_;
+  std::vector<control::Controller> controllers_;
+  std::vector<bool> done_;
+  std::vector<std::mt19937_64> rngs_;
+  SimResult result_;
+  std::vector<control::RangeReading> ranges_;
+  double t_ = 0.0;
+  long tick_ = 0;
+};
+
+}  // namespace smbc::sim

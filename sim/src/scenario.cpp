@@ -1,0 +1,275 @@
+#include "smbc/sim/scenario.hpp"
+
+#include <cmath>
+#include <fstream>
+
+#include "smbc/control/angle.hpp"
+#include "smbc/sim/grid_map.hpp"
+
+namespace smbc::sim {
+
+using control::deg_to_rad;
+using control::Vec2;
+
+namespace {
+
+std::string index_key(const std::string& key, std::size_t i) { return key + "[" + std::to_string(i) + "]"; }
+
+Vec2 read_point(const YAML::Node& n, const std::string& file, const std::string& key) {
+  if (!n.IsSequence() || n.size() != 2) config_fail(file, key, "must be a point [x, y] in metres");
+  return {as_number(n[0], file, key + "[0]"), as_number(n[1], file, key + "[1]")};
+}
+
+std::vector<Vec2> read_points(const YAML::Node& n, const std::string& file, const std::string& key,
+                              std::size_t min_count) {
+  if (!n.IsSequence() || n.size() < min_count)
+    config_fail(file, key, "must be a list of at least " + std::to_string(min_count) + " points [x, y]");
+  std::vector<Vec2> pts;
+  for (std::size_t i = 0; i < n.size(); ++i) pts.push_back(read_point(n[i], file, index_key(key, i)));
+  return pts;
+}
+
+// Shapes: {type: circle, x, y, radius} | {type: box, x, y, width, height, yaw_deg} |
+// {type: polygon, points: [[x, y], ...]}. Moving shapes have no x, y: the path places them.
+Shape read_shape(MapReader& r, bool placed) {
+  const std::string type = r.string("type");
+  if (type == "polygon") {
+    if (!placed) r.fail("type", "moving obstacles must be a circle or a box");
+    return Polygon{read_points(r.node("points"), r.file(), r.key_path("points"), 3)};
+  }
+  if (type != "circle" && type != "box") r.fail("type", "must be circle, box or polygon, got '" + type + "'");
+  const Vec2 c = placed ? Vec2(r.number("x"), r.number("y")) : Vec2::Zero();
+  if (type == "circle") return Circle{c, r.positive("radius", 0.1)};
+  const double w = r.positive("width", 0.2), h = r.positive("height", 0.2);
+  return Box{c, Vec2(w, h), deg_to_rad(r.number("yaw_deg", 0.0))};
+}
+
+void read_world(MapReader& top, World& w, const std::filesystem::path& dir) {
+  const std::string& file = top.file();
+  if (YAML::Node a = top.optional_node("arena")) {
+    MapReader r(a, "arena", file);
+    w.arena.xmin = r.number("xmin", w.arena.xmin);
+    w.arena.ymin = r.number("ymin", w.arena.ymin);
+    w.arena.xmax = r.number("xmax", w.arena.xmax);
+    w.arena.ymax = r.number("ymax", w.arena.ymax);
+    w.arena.walls = r.boolean("walls", w.arena.walls);
+    r.done();
+    if (!(w.arena.xmax > w.arena.xmin)) r.fail("xmax", "must be greater than arena.xmin");
+    if (!(w.arena.ymax > w.arena.ymin)) r.fail("ymax", "must be greater than arena.ymin");
+  }
+  if (YAML::Node obs = top.optional_node("obstacles")) {
+    if (!obs.IsSequence()) config_fail(file, "obstacles", "must be a list");
+    for (std::size_t i = 0; i < obs.size(); ++i) {
+      MapReader r(obs[i], index_key("obstacles", i), file);
+      w.obstacles.push_back(read_shape(r, true));
+      r.done();
+    }
+  }
+  if (YAML::Node mov = top.optional_node("moving_obstacles")) {
+    if (!mov.IsSequence()) config_fail(file, "moving_obstacles", "must be a list");
+    for (std::size_t i = 0; i < mov.size(); ++i) {
+      MapReader r(mov[i], index_key("moving_obstacles", i), file);
+      MovingObstacle m;
+      m.shape = read_shape(r, false);
+      m.path = read_points(r.node("path"), file, r.key_path("path"), 2);
+      m.speed = r.positive("speed", m.speed);
+      m.start_time = r.non_negative("start_time", 0.0);
+      const std::string mode = r.string("mode", "back-and-forth");
+      if (mode == "loop") {
+        m.mode = MovingObstacle::Mode::Loop;
+      } else if (mode == "back-and-forth") {
+        m.mode = MovingObstacle::Mode::BackAndForth;
+      } else {
+        r.fail("mode", "must be loop or back-and-forth, got '" + mode + "'");
+      }
+      r.done();
+      w.moving.push_back(std::move(m));
+    }
+  }
+  if (YAML::Node maps = top.optional_node("maps")) {
+    if (!maps.IsSequence()) config_fail(file, "maps", "must be a list of ROS map_server YAML files");
+    for (std::size_t i = 0; i < maps.size(); ++i) {
+      const std::string key = index_key("maps", i);
+      if (!maps[i].IsScalar()) config_fail(file, key, "must be a file name");
+      const std::filesystem::path p = dir / maps[i].Scalar();
+      if (!std::filesystem::exists(p)) config_fail(file, key, "map file '" + p.string() + "' does not exist");
+      try {
+        w.grids.push_back(load_ros_map(p));
+      } catch (const std::exception& e) {
+        throw ConfigError(e.what());
+      }
+    }
+  }
+}
+
+}  // namespace
+
+control::RobotConfig read_robot_config(MapReader& r, control::RobotConfig c) {
+  c.axle_length = r.positive("axle_length", c.axle_length);
+  c.wheel_radius = r.positive("wheel_radius", c.wheel_radius);
+  c.body_radius = r.positive("body_radius", c.body_radius);
+  c.max_wheel_speed = r.positive("max_wheel_speed", c.max_wheel_speed);
+  c.max_wheel_accel = r.positive("max_wheel_accel", c.max_wheel_accel);
+  return c;
+}
+
+control::ControllerParams read_controller_params(MapReader& r, control::ControllerParams p) {
+  const std::string kind = r.string("type", std::string(control::to_string(p.kind)));
+  const auto k = control::parse_controller_kind(kind);
+  if (!k) r.fail("type", "must be smc, paper-literal or potential-field, got '" + kind + "'");
+  p.kind = *k;
+  p.k_rep = r.positive("k_rep", p.k_rep);
+  p.dtg.k_att = r.positive("k_att", p.dtg.k_att);
+  p.goal_tolerance = r.positive("goal_tolerance", p.goal_tolerance);
+  p.dtg.d_r = r.non_negative("dtg_d_r", p.dtg.d_r);
+  p.dtg.d_phi = r.non_negative("dtg_d_phi", p.dtg.d_phi);
+  p.oa.d_r = r.non_negative("oa_d_r", p.oa.d_r);
+  p.oa.d_phi = r.non_negative("oa_d_phi", p.oa.d_phi);
+  const std::string shape = r.string("weight", p.oa.weight == control::WeightShape::Linear ? "linear" : "cosine");
+  if (shape == "cosine") {
+    p.oa.weight = control::WeightShape::Cosine;
+  } else if (shape == "linear") {
+    p.oa.weight = control::WeightShape::Linear;
+  } else {
+    r.fail("weight", "must be cosine or linear, got '" + shape + "'");
+  }
+  p.oa.side_hysteresis = r.non_negative("side_hysteresis", p.oa.side_hysteresis);
+  p.oa.d_safe = r.positive("d_safe", p.oa.d_safe);
+  p.oa.stop_margin = r.non_negative("stop_margin", p.oa.stop_margin);
+  p.oa.gamma_max = deg_to_rad(r.non_negative("gamma_max_deg", control::rad_to_deg(p.oa.gamma_max)));
+  p.velocity.v_max = r.positive("v_max", p.velocity.v_max);
+  p.velocity.accel = r.positive("accel", p.velocity.accel);
+  p.velocity.obstacle_min_scale = r.positive("obstacle_min_scale", p.velocity.obstacle_min_scale);
+  p.motion.d_r = r.non_negative("motion_d_r", p.motion.d_r);
+  p.motion.d_phi = r.non_negative("motion_d_phi", p.motion.d_phi);
+  p.motion.lookahead = r.positive("lookahead", p.motion.lookahead);
+  p.motion.max_ref_error = r.positive("max_ref_error", p.motion.max_ref_error);
+  return p;
+}
+
+Scenario load_scenario(const std::filesystem::path& path) {
+  Scenario s;
+  s.source = path.string();
+  const std::string& file = s.source;
+  if (!std::filesystem::is_regular_file(path)) throw ConfigError(file + ": cannot read scenario: no such file");
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path.string());
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(file + ": not valid YAML: " + e.msg + " (line " + std::to_string(e.mark.line + 1) + ")");
+  }
+  MapReader top(root, "", file);
+  s.name = top.string("name", path.stem().string());
+  s.description = top.string("description", "");
+  s.dt = top.positive("dt", s.dt);
+  s.duration = top.positive("duration", s.duration);
+  s.seed = static_cast<std::uint64_t>(top.integer("seed", 1));
+  if (s.dt > 0.5) top.fail("dt", "must be at most 0.5 s, got " + std::to_string(s.dt));
+  read_world(top, s.world, path.parent_path());
+
+  if (YAML::Node c = top.optional_node("controller")) {
+    MapReader r(c, "controller", file);
+    s.controller = read_controller_params(r);
+    r.done();
+  }
+  if (YAML::Node sn = top.optional_node("sensor")) {
+    MapReader r(sn, "sensor", file);
+    s.sensor.rays = r.integer("rays", s.sensor.rays);
+    s.sensor.fov = deg_to_rad(r.positive("fov_deg", control::rad_to_deg(s.sensor.fov)));
+    if (YAML::Node b = r.optional_node("bearings_deg")) {
+      if (!b.IsSequence() || b.size() == 0) r.fail("bearings_deg", "must be a non-empty list of angles in degrees");
+      for (std::size_t i = 0; i < b.size(); ++i)
+        s.sensor.bearings.push_back(deg_to_rad(as_number(b[i], file, index_key(r.key_path("bearings_deg"), i))));
+    }
+    s.sensor.max_range = r.positive("max_range", s.sensor.max_range);
+    s.sensor.noise_std = r.non_negative("noise_std", s.sensor.noise_std);
+    s.sensor.dropout = r.non_negative("dropout", s.sensor.dropout);
+    r.done();
+    try {
+      validate(s.sensor);
+    } catch (const std::invalid_argument& e) {
+      throw ConfigError(file + ": key " + e.what());
+    }
+  }
+  control::RobotConfig robot_defaults;
+  if (YAML::Node rc = top.optional_node("robot")) {
+    MapReader r(rc, "robot", file);
+    robot_defaults = read_robot_config(r);
+    r.done();
+  }
+  const YAML::Node robots = top.node("robots");
+  if (!robots.IsSequence() || robots.size() == 0) config_fail(file, "robots", "must be a non-empty list");
+  for (std::size_t i = 0; i < robots.size(); ++i) {
+    MapReader r(robots[i], index_key("robots", i), file);
+    RobotSpec spec;
+    spec.name = r.string("name", "robot" + std::to_string(i));
+    {
+      MapReader st(r.node("start"), r.key_path("start"), file);
+      spec.start = {st.number("x"), st.number("y"), control::wrap_angle(deg_to_rad(st.number("yaw_deg", 0.0)))};
+      st.done();
+    }
+    {
+      MapReader g(r.node("goal"), r.key_path("goal"), file);
+      spec.goal = {g.number("x"), g.number("y")};
+      g.done();
+    }
+    spec.config = robot_defaults;
+    if (YAML::Node rc = r.optional_node("robot")) {
+      MapReader rr(rc, r.key_path("robot"), file);
+      spec.config = read_robot_config(rr, robot_defaults);
+      rr.done();
+    }
+    if (YAML::Node nn = r.optional_node("noise")) {
+      MapReader nr(nn, r.key_path("noise"), file);
+      spec.noise.wheel_speed_std = nr.non_negative("wheel_speed_std", 0.0);
+      spec.noise.pose_std = nr.non_negative("pose_std", 0.0);
+      nr.done();
+    }
+    spec.start_key = r.key_path("start");
+    spec.goal_key = r.key_path("goal");
+    r.done();
+    s.robots.push_back(std::move(spec));
+  }
+  top.done();
+  validate_scenario(s);
+  return s;
+}
+
+namespace {
+
+[[noreturn]] void fail_at(const Scenario& s, const std::string& key, const std::string& what) {
+  if (key.rfind("--", 0) == 0) throw ConfigError("argument " + key + ": " + what);
+  config_fail(s.source, key, what);
+}
+
+}  // namespace
+
+void validate_scenario(const Scenario& s) {
+  const Arena& a = s.world.arena;
+  for (std::size_t i = 0; i < s.robots.size(); ++i) {
+    const RobotSpec& r = s.robots[i];
+    try {
+      control::validate(s.controller, r.config);
+    } catch (const std::invalid_argument& e) {
+      throw ConfigError(s.source + ": key " + e.what());
+    }
+    auto inside_arena = [&](Vec2 p, double margin) {
+      return p.x() >= a.xmin + margin && p.x() <= a.xmax - margin && p.y() >= a.ymin + margin &&
+             p.y() <= a.ymax - margin;
+    };
+    if (!inside_arena(r.start.position(), 0.0)) fail_at(s, r.start_key, "outside the arena");
+    if (!inside_arena(r.goal, 0.0)) fail_at(s, r.goal_key, "outside the arena");
+    const double c0 = clearance(s.world, 0.0, r.start.position());
+    if (c0 < r.config.body_radius)
+      fail_at(s, r.start_key, "the robot's body (radius " + std::to_string(r.config.body_radius) +
+                                  " m) overlaps an obstacle or wall (clearance " + std::to_string(c0) + " m)");
+    if (clearance(s.world, 0.0, r.goal) <= 0.0) fail_at(s, r.goal_key, "inside an obstacle");
+    for (std::size_t j = 0; j < i; ++j) {
+      const RobotSpec& o = s.robots[j];
+      if ((o.start.position() - r.start.position()).norm() < o.config.body_radius + r.config.body_radius)
+        fail_at(s, r.start_key, "overlaps the start of " + o.name);
+    }
+  }
+}
+
+}  // namespace smbc::sim
