@@ -93,6 +93,7 @@ TEST(ObstacleAvoidance, NothingSensedClaimsNothingAndResets) {
 TEST(ObstacleAvoidance, DistanceAdditionTurnsAwayWhenClose) {
   ObstacleAvoidanceParams prm;
   prm.d_r = prm.d_phi = 3.0;
+  prm.stop_margin = 0.02;
   Perception p = with_obstacle(0.0, -1.2, 0.16);  // d_stop = 0.1 + 0.02 = 0.12, d_safe = 0.4
   p.robot.body_radius = 0.1;
   const double prox = proximity(0.16, prm.d_safe, 0.12);

@@ -15,8 +15,10 @@ namespace smbc::control {
 
 struct DriveToGoalParams {
   double k_att = 1.0;  // force units per m^2, gain of eq. 10 (B in the paper)
-  double d_r = 2.0;    // 1/s, D_r^DTG of eq. 20
-  double d_phi = 2.0;  // 1/s, D_phi^DTG of eq. 20
+  // 1/s, D_r^DTG and D_phi^DTG of eq. 20. Default 0: with D > 0 the sum that eq. 20 accumulates
+  // keeps old errors, the heading lags, and the robot orbits its goal (measured: bench/README.md).
+  double d_r = 0.0;
+  double d_phi = 0.0;
 };
 
 // Steps 1-2 and 4-5 as free functions, for tests.

@@ -19,7 +19,9 @@ namespace smbc::control {
 
 struct MotionControllerParams {
   double d_r = 8.0;            // 1/s, convergence rate D of the distance error
-  double d_phi = 8.0;          // 1/s, convergence rate D of the heading error
+  // 1/s, convergence rate D of the heading error. 8 asks for turns that a robot with 2 m/s^2 wheel
+  // acceleration cannot reverse in time, and the heading loop rings; 4 does not (README table).
+  double d_phi = 4.0;
   double lookahead = 0.2;      // m, l of the lateral correction (about a robot length)
   double max_ref_error = 0.1;  // m, how far the reference point may run ahead of the robot
 };

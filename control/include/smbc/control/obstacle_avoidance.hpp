@@ -28,7 +28,8 @@ struct ObstacleAvoidanceParams {
   double side_hysteresis = 0.26;    // |sin theta| below which the chosen side is kept (about 15 deg)
   bool distance_addition = true;    // false: the paper as printed (errata corrected)
   double d_safe = 0.4;              // m, range (from the robot's centre) where the addition starts
-  double stop_margin = 0.02;        // m, d_stop = body radius + stop_margin
+  double stop_margin = 0.05;        // m, d_stop = body radius + stop_margin (rays miss the true
+                                    // nearest point between them; 0.02 collided more often)
   double gamma_max = 1.0471975511965976;  // rad, extra turn away at d_stop (pi/3)
 };
 
