@@ -1,0 +1,78 @@
+// The simulated world: an arena, static shapes, moving obstacles and occupancy grids, with the
+// exact range and clearance queries that the sensors and the collision check use.
+//   1. A WorldSnapshot freezes the world at one time t: moving obstacles are placed, every
+//      shape gets its axis-aligned bounds, and the extra circles (the other robots) are added.
+//      It only refers to the world's shapes (it copies no polygon), so build it once per tick
+//      and cast every ray of every sensor against it.
+//   2. Rays: the nearest hit over the arena walls, the shapes and the grids. A shape is tested
+//      exactly only when the ray meets its bounds nearer than the best hit so far.
+//   3. Clearance: the smallest signed distance over the walls and the shapes (a shape is tested
+//      only when its bounds are nearer than the best so far), then the grids, searched only as
+//      far as that best distance (and kGridSearchRadius at most).
+#pragma once
+
+#include <optional>
+#include <span>
+#include <vector>
+
+#include "smbc/control/grid.hpp"
+#include "smbc/sim/geometry.hpp"
+#include "smbc/sim/moving_obstacle.hpp"
+
+namespace smbc::sim {
+
+struct Arena {
+  double xmin = 0.0, ymin = 0.0, xmax = 5.0, ymax = 5.0;  // m
+  bool walls = true;  // the arena boundary is a wall for sensing and collision
+};
+
+struct World {
+  Arena arena;
+  std::vector<Shape> obstacles;                 // static
+  std::vector<MovingObstacle> moving;
+  std::vector<control::OccupancyGrid> grids;
+};
+
+// Grid cells farther than this from a point do not count for clearance (m): a clearance above
+// it may ignore grid cells.
+inline constexpr double kGridSearchRadius = 2.0;
+
+// Throws std::invalid_argument naming the field (arena extents finite with xmin < xmax and
+// ymin < ymax, every shape, moving obstacle and grid valid).
+void validate(const World& world);
+
+class WorldSnapshot {
+ public:
+  // Refers to world and extra: both must outlive the snapshot.
+  WorldSnapshot(const World& world, double t, std::span<const Circle> extra = {});
+
+  // See cast_ray(const World&, ...).
+  std::optional<double> cast_ray(Vec2 origin, double angle, double max_range) const;
+  // See clearance(const World&, ...).
+  double clearance(Vec2 p) const;
+
+ private:
+  struct Item {
+    const Shape* shape = nullptr;  // null: circle stands for itself
+    Circle circle;                 // used when shape is null
+    Vec2 offset = Vec2::Zero();    // where the shape is placed (moving obstacles)
+    Aabb box;                      // bounds, placed
+  };
+  const World* world_;
+  std::vector<Item> items_;
+};
+
+// Distance (m) along the ray from origin at angle (rad, CCW from +x) to the nearest surface:
+// arena walls, static shapes, moving obstacles at time t (s), grids, and extra circles (the
+// other robots). 0 when origin is inside any of them (or outside a walled arena); nullopt when
+// nothing within max_range (m).
+std::optional<double> cast_ray(const World& world, double t, Vec2 origin, double angle, double max_range,
+                               std::span<const Circle> extra = {});
+
+// Distance (m) from p to the nearest obstacle surface, walls included; negative when p is
+// inside a shape or outside a walled arena. Inside an occupied grid cell it is 0 (grids give
+// no depth). +infinity when there is nothing at all (no walls, no shapes, no grid cell within
+// kGridSearchRadius).
+double clearance(const World& world, double t, Vec2 p, std::span<const Circle> extra = {});
+
+}  // namespace smbc::sim

@@ -1,0 +1,133 @@
+// Nearest-hit ray casting and clearance over the whole world; see world.hpp.
+#include "smbc/sim/world.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+namespace smbc::sim {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+std::string num(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+template <class F>
+void with_prefix(const std::string& prefix, F&& f) {
+  try {
+    f();
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(prefix + e.what());
+  }
+}
+
+Aabb shifted(Aabb box, const Vec2& offset) { return {box.min + offset, box.max + offset}; }
+
+}  // namespace
+
+void validate(const World& world) {
+  const Arena& a = world.arena;
+  if (!std::isfinite(a.xmin) || !std::isfinite(a.xmax) || !(a.xmin < a.xmax))
+    throw std::invalid_argument("arena: xmin must be less than xmax, got " + num(a.xmin) + " and " + num(a.xmax));
+  if (!std::isfinite(a.ymin) || !std::isfinite(a.ymax) || !(a.ymin < a.ymax))
+    throw std::invalid_argument("arena: ymin must be less than ymax, got " + num(a.ymin) + " and " + num(a.ymax));
+  for (std::size_t i = 0; i < world.obstacles.size(); ++i)
+    with_prefix("obstacles[" + std::to_string(i) + "].", [&] { validate(world.obstacles[i]); });
+  for (std::size_t i = 0; i < world.moving.size(); ++i)
+    with_prefix("moving[" + std::to_string(i) + "].", [&] { validate(world.moving[i]); });
+  for (std::size_t i = 0; i < world.grids.size(); ++i)
+    with_prefix("grids[" + std::to_string(i) + "].", [&] { control::validate(world.grids[i]); });
+}
+
+WorldSnapshot::WorldSnapshot(const World& world, double t, std::span<const Circle> extra) : world_(&world) {
+  items_.reserve(world.obstacles.size() + world.moving.size() + extra.size());
+  for (const auto& s : world.obstacles) items_.push_back({&s, Circle{}, Vec2::Zero(), bounds(s)});
+  for (const auto& m : world.moving) {
+    const Vec2 at = position_at(m, t);
+    items_.push_back({&m.shape, Circle{}, at, shifted(bounds(m.shape), at)});
+  }
+  for (const auto& c : extra) items_.push_back({nullptr, c, Vec2::Zero(), bounds(Shape{c})});
+}
+
+std::optional<double> WorldSnapshot::cast_ray(Vec2 origin, double angle, double max_range) const {
+  if (std::isnan(max_range) || max_range < 0.0)
+    throw std::invalid_argument("cast_ray: max_range must not be negative, got " + num(max_range));
+  if (!origin.allFinite() || !std::isfinite(angle))
+    throw std::invalid_argument("cast_ray: origin and angle must be finite");
+  const Vec2 dir(std::cos(angle), std::sin(angle));
+  double best = max_range;
+  bool found = false;
+
+  const Arena& a = world_->arena;
+  if (a.walls) {
+    // The walls are everything outside the open arena.
+    if (!(origin.x() > a.xmin && origin.x() < a.xmax && origin.y() > a.ymin && origin.y() < a.ymax)) return 0.0;
+    const auto clip = control::clip_ray_to_box(Vec2(a.xmin, a.ymin), Vec2(a.xmax, a.ymax), origin, dir, kInf);
+    if (clip && clip->t_exit <= best) {
+      best = clip->t_exit;
+      found = true;
+    }
+  }
+
+  for (const Item& item : items_) {
+    if (!sim::cast_ray(item.box, origin, dir, best)) continue;  // misses the bounds, or farther than best
+    const auto hit = item.shape ? sim::cast_ray(*item.shape, origin - item.offset, dir, best)
+                                : sim::cast_ray(Shape{item.circle}, origin, dir, best);
+    if (hit) {
+      best = *hit;
+      found = true;
+      if (best == 0.0) return 0.0;
+    }
+  }
+
+  for (const auto& grid : world_->grids) {
+    if (const auto hit = control::cast_ray(grid, origin, angle, best)) {
+      best = *hit;
+      found = true;
+    }
+  }
+  if (found) return best;
+  return std::nullopt;
+}
+
+double WorldSnapshot::clearance(Vec2 p) const {
+  if (!p.allFinite()) throw std::invalid_argument("clearance: point must be finite");
+  double best = kInf;
+  const Arena& a = world_->arena;
+  if (a.walls) {
+    // Minus the arena's signed distance: the distance to the nearest wall inside, negative outside.
+    const Box arena{Vec2(0.5 * (a.xmin + a.xmax), 0.5 * (a.ymin + a.ymax)), Vec2(a.xmax - a.xmin, a.ymax - a.ymin), 0.0};
+    best = -signed_distance(Shape{arena}, p);
+  }
+  for (const Item& item : items_) {
+    // Outside its bounds, a shape is at least as far as the bounds.
+    const double lower = distance(item.box, p);
+    if (lower > 0.0 && lower >= best) continue;
+    const double d = item.shape ? signed_distance(*item.shape, p - item.offset) : signed_distance(Shape{item.circle}, p);
+    best = std::min(best, d);
+  }
+  // Grid distances are >= 0: they matter only while best is positive, and only up to best.
+  for (const auto& grid : world_->grids) {
+    if (!(best > 0.0)) break;
+    best = std::min(best, control::distance_to_occupied(grid, p, std::min(best, kGridSearchRadius)));
+  }
+  return best;
+}
+
+std::optional<double> cast_ray(const World& world, double t, Vec2 origin, double angle, double max_range,
+                               std::span<const Circle> extra) {
+  return WorldSnapshot(world, t, extra).cast_ray(origin, angle, max_range);
+}
+
+double clearance(const World& world, double t, Vec2 p, std::span<const Circle> extra) {
+  return WorldSnapshot(world, t, extra).clearance(p);
+}
+
+}  // namespace smbc::sim

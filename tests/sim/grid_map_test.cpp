@@ -1,0 +1,263 @@
+#include "smbc/sim/grid_map.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace smbc::sim {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Pixels row by row from the top of the image; channels 1 (gray) or 3 (RGB).
+struct Image {
+  int width = 0, height = 0, channels = 1;
+  std::vector<std::uint8_t> data;
+};
+
+void write_pgm(const fs::path& path, const Image& img) {
+  std::ofstream out(path, std::ios::binary);
+  out << "P5\n" << img.width << " " << img.height << "\n255\n";
+  out.write(reinterpret_cast<const char*>(img.data.data()), static_cast<std::streamsize>(img.data.size()));
+}
+
+// A minimal PNG: 8-bit gray or RGB, no filtering, zlib "stored" (uncompressed) blocks.
+std::uint32_t crc32(const std::vector<std::uint8_t>& bytes) {
+  std::uint32_t c = 0xFFFFFFFFu;
+  for (std::uint8_t b : bytes) {
+    c ^= b;
+    for (int k = 0; k < 8; ++k) c = (c >> 1) ^ (0xEDB88320u & (0u - (c & 1u)));
+  }
+  return c ^ 0xFFFFFFFFu;
+}
+
+void put32(std::vector<std::uint8_t>& v, std::uint32_t x) {
+  for (int s = 24; s >= 0; s -= 8) v.push_back(static_cast<std::uint8_t>(x >> s));
+}
+
+void write_png(const fs::path& path, const Image& img) {
+  std::vector<std::uint8_t> raw;
+  const std::size_t row_bytes = static_cast<std::size_t>(img.width * img.channels);
+  for (int r = 0; r < img.height; ++r) {
+    raw.push_back(0);  // filter: none
+    raw.insert(raw.end(), img.data.begin() + static_cast<std::ptrdiff_t>(r * row_bytes),
+               img.data.begin() + static_cast<std::ptrdiff_t>((r + 1) * row_bytes));
+  }
+  std::vector<std::uint8_t> z = {0x78, 0x01};
+  std::size_t pos = 0;
+  do {
+    const std::size_t n = std::min<std::size_t>(65535, raw.size() - pos);
+    const bool last = pos + n == raw.size();
+    z.push_back(last ? 1 : 0);
+    z.push_back(static_cast<std::uint8_t>(n & 0xFF));
+    z.push_back(static_cast<std::uint8_t>(n >> 8));
+    z.push_back(static_cast<std::uint8_t>(~n & 0xFF));
+    z.push_back(static_cast<std::uint8_t>((~n >> 8) & 0xFF));
+    z.insert(z.end(), raw.begin() + static_cast<std::ptrdiff_t>(pos), raw.begin() + static_cast<std::ptrdiff_t>(pos + n));
+    pos += n;
+  } while (pos < raw.size());
+  std::uint32_t a = 1, b = 0;
+  for (std::uint8_t x : raw) {
+    a = (a + x) % 65521;
+    b = (b + a) % 65521;
+  }
+  put32(z, (b << 16) | a);
+
+  std::vector<std::uint8_t> file = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
+  auto chunk = [&](const char* type, const std::vector<std::uint8_t>& body) {
+    put32(file, static_cast<std::uint32_t>(body.size()));
+    std::vector<std::uint8_t> typed(type, type + 4);
+    typed.insert(typed.end(), body.begin(), body.end());
+    file.insert(file.end(), typed.begin(), typed.end());
+    put32(file, crc32(typed));
+  };
+  std::vector<std::uint8_t> ihdr;
+  put32(ihdr, static_cast<std::uint32_t>(img.width));
+  put32(ihdr, static_cast<std::uint32_t>(img.height));
+  ihdr.insert(ihdr.end(), {8, static_cast<std::uint8_t>(img.channels == 3 ? 2 : 0), 0, 0, 0});
+  chunk("IHDR", ihdr);
+  chunk("IDAT", z);
+  chunk("IEND", {});
+  std::ofstream out(path, std::ios::binary);
+  out.write(reinterpret_cast<const char*>(file.data()), static_cast<std::streamsize>(file.size()));
+}
+
+class GridMapTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    std::random_device rd;
+    dir_ = fs::temp_directory_path() / ("smbc_grid_map_test_" + std::to_string(rd()));
+    fs::create_directories(dir_ / "maps");
+  }
+  void TearDown() override {
+    std::error_code ec;
+    fs::remove_all(dir_, ec);
+  }
+  fs::path write_yaml(const std::string& name, const std::string& text) {
+    const fs::path p = dir_ / "maps" / name;
+    std::ofstream(p) << text;
+    return p;
+  }
+  // Loads, expecting a std::runtime_error; returns its message.
+  static std::string error_of(const fs::path& yaml) {
+    try {
+      load_ros_map(yaml);
+    } catch (const std::runtime_error& e) {
+      return e.what();
+    }
+    return "no error";
+  }
+
+  fs::path dir_;
+};
+
+// 3 x 2 image, white (free) but for the top-left pixel, black (occupied).
+Image top_left_black() {
+  Image img{3, 2, 1, std::vector<std::uint8_t>(6, 255)};
+  img.data[0] = 0;
+  return img;
+}
+
+const char* kBasicYaml =
+    "image: a.pgm\nresolution: 0.5\norigin: [-1.0, 2.0, 0.0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n";
+
+TEST_F(GridMapTest, TopLeftPixelLandsAtHighYLowX) {
+  write_pgm(dir_ / "maps" / "a.pgm", top_left_black());
+  const auto g = load_ros_map(write_yaml("a.yaml", kBasicYaml));
+  EXPECT_EQ(g.width, 3);
+  EXPECT_EQ(g.height, 2);
+  EXPECT_EQ(g.resolution, 0.5);
+  EXPECT_EQ(g.origin_x, -1.0);
+  EXPECT_EQ(g.origin_y, 2.0);
+  // The image's top row is the grid's top row (row 1 of 2); its first column is column 0.
+  EXPECT_TRUE(g.occupied(0, 1));
+  int occupied = 0;
+  for (int r = 0; r < 2; ++r)
+    for (int c = 0; c < 3; ++c) occupied += g.occupied(c, r);
+  EXPECT_EQ(occupied, 1);
+  // On the floor: x in [-1, -0.5], y in [2.5, 3]: the high-y, low-x corner of the map.
+  EXPECT_EQ(g.col_of(-0.75), 0);
+  EXPECT_EQ(g.row_of(2.75), 1);
+}
+
+TEST_F(GridMapTest, PngGrayAndRgb) {
+  write_png(dir_ / "maps" / "g.png", top_left_black());
+  auto g = load_ros_map(write_yaml("g.yaml", "image: g.png\nresolution: 0.1\norigin: [0, 0, 0]\n"));
+  EXPECT_TRUE(g.occupied(0, 1));
+  EXPECT_FALSE(g.occupied(0, 0));
+
+  // RGB: the mean of the channels. (0, 0, 90) -> value 30 -> p = 225 / 255 = 0.88, occupied;
+  // (255, 255, 0) -> value 170 -> p = 0.33, free.
+  Image rgb{2, 1, 3, {0, 0, 90, 255, 255, 0}};
+  write_png(dir_ / "maps" / "c.png", rgb);
+  g = load_ros_map(write_yaml("c.yaml", "image: c.png\nresolution: 0.1\norigin: [0, 0, 0]\nmode: scale\n"));
+  EXPECT_TRUE(g.occupied(0, 0));
+  EXPECT_FALSE(g.occupied(1, 0));
+}
+
+TEST_F(GridMapTest, ThresholdAndNegate) {
+  // p = (255 - v) / 255: v = 89 gives 0.6510 > 0.65, occupied; v = 90 gives 0.6471, free;
+  // v = 128 (unknown in trinary mode) is free.
+  Image img{3, 1, 1, {89, 90, 128}};
+  write_pgm(dir_ / "maps" / "t.pgm", img);
+  auto g = load_ros_map(write_yaml("t.yaml", "image: t.pgm\nresolution: 1\norigin: [0, 0, 0]\nnegate: 0\n"));
+  EXPECT_TRUE(g.occupied(0, 0));
+  EXPECT_FALSE(g.occupied(1, 0));
+  EXPECT_FALSE(g.occupied(2, 0));
+  // negate: p = v / 255; with occupied_thresh 0.4, 128 / 255 = 0.502 is occupied, 90 / 255 = 0.353 is not.
+  g = load_ros_map(write_yaml("n.yaml", "image: t.pgm\nresolution: 1\norigin: [0, 0, 0]\nnegate: 1\n"
+                                        "occupied_thresh: 0.4\nfree_thresh: 0.1\n"));
+  EXPECT_FALSE(g.occupied(0, 0));
+  EXPECT_FALSE(g.occupied(1, 0));
+  EXPECT_TRUE(g.occupied(2, 0));
+}
+
+TEST_F(GridMapTest, ImagePathIsRelativeToTheYaml) {
+  fs::create_directories(dir_ / "maps" / "img");
+  write_pgm(dir_ / "maps" / "img" / "a.pgm", top_left_black());
+  const fs::path old = fs::current_path();
+  fs::current_path(fs::temp_directory_path());
+  const auto g = load_ros_map(write_yaml("rel.yaml", "image: img/a.pgm\nresolution: 0.5\norigin: [0, 0, 0]\n"));
+  fs::current_path(old);
+  EXPECT_TRUE(g.occupied(0, 1));
+}
+
+TEST_F(GridMapTest, ErrorsNameFileAndKey) {
+  write_pgm(dir_ / "maps" / "a.pgm", top_left_black());
+  const std::string base = "image: a.pgm\norigin: [0, 0, 0]\n";
+  fs::path y = write_yaml("e.yaml", base + "resolution: -1\n");
+  EXPECT_EQ(error_of(y), y.string() + ": key 'resolution': must be a positive number, got -1");
+
+  y = write_yaml("e.yaml", base);
+  EXPECT_EQ(error_of(y), y.string() + ": key 'resolution': missing");
+
+  y = write_yaml("e.yaml", base + "resolution: fine\n");
+  EXPECT_EQ(error_of(y), y.string() + ": key 'resolution': must be a number, got fine");
+
+  y = write_yaml("e.yaml", base + "resolution: .inf\n");
+  EXPECT_EQ(error_of(y), y.string() + ": key 'resolution': must be a finite number, got .inf");
+
+  y = write_yaml("e.yaml", "image: missing.pgm\nresolution: 0.1\norigin: [0, 0, 0]\n");
+  EXPECT_EQ(error_of(y), y.string() + ": key 'image': cannot read image '" + (dir_ / "maps" / "missing.pgm").string() + "'");
+
+  y = write_yaml("e.yaml", "resolution: 0.1\norigin: [0, 0, 0]\n");
+  EXPECT_EQ(error_of(y), y.string() + ": key 'image': missing");
+
+  y = write_yaml("e.yaml", "image: a.pgm\nresolution: 0.1\norigin: [0, 0, 0.5]\n");
+  EXPECT_EQ(error_of(y), y.string() + ": key 'origin': rotated maps are not supported (yaw must be 0, got 0.5)");
+
+  y = write_yaml("e.yaml", "image: a.pgm\nresolution: 0.1\norigin: [0, 0]\n");
+  EXPECT_EQ(error_of(y), y.string() + ": key 'origin': must be a sequence [x, y, yaw], got a sequence of 2 items");
+
+  y = write_yaml("e.yaml", "image: a.pgm\nresolution: 0.1\norigin: [0, .nan, 0]\n");
+  EXPECT_EQ(error_of(y), y.string() + ": key 'origin': must be a finite number, got .nan");
+
+  y = write_yaml("e.yaml", base + "resolution: 0.1\noccupied_thresh: 1.5\n");
+  EXPECT_EQ(error_of(y), y.string() + ": key 'occupied_thresh': must be between 0 and 1, got 1.5");
+
+  y = write_yaml("e.yaml", base + "resolution: 0.1\nfree_thresh: -0.1\n");
+  EXPECT_EQ(error_of(y), y.string() + ": key 'free_thresh': must be between 0 and 1, got -0.1");
+
+  y = write_yaml("e.yaml", base + "resolution: 0.1\nfree_thresh: 0.7\noccupied_thresh: 0.6\n");
+  EXPECT_EQ(error_of(y), y.string() + ": key 'free_thresh': must not exceed occupied_thresh (0.6), got 0.7");
+
+  y = write_yaml("e.yaml", base + "resolution: 0.1\nnegate: 2\n");
+  EXPECT_EQ(error_of(y), y.string() + ": key 'negate': must be 0 or 1, got 2");
+
+  y = write_yaml("e.yaml", base + "resolution: 0.1\nmode: raw\n");
+  EXPECT_EQ(error_of(y), y.string() + ": key 'mode': must be 'trinary' or 'scale', got 'raw'");
+
+  y = write_yaml("e.yaml", "image: [a, b\n");
+  const std::string parse = error_of(y);
+  EXPECT_EQ(parse.rfind(y.string() + ": line ", 0), 0u) << parse;
+  EXPECT_EQ(parse.find('\n'), std::string::npos) << parse;
+
+  y = write_yaml("e.yaml", "- 1\n- 2\n");
+  EXPECT_EQ(error_of(y), y.string() + ": must be a YAML mapping of map_server keys, got a sequence");
+
+  const fs::path none = dir_ / "maps" / "none.yaml";
+  EXPECT_EQ(error_of(none), none.string() + ": cannot open the file");
+
+  // Not an image at all.
+  std::ofstream(dir_ / "maps" / "junk.pgm") << "not an image";
+  y = write_yaml("e.yaml", "image: junk.pgm\nresolution: 0.1\norigin: [0, 0, 0]\n");
+  EXPECT_EQ(error_of(y), y.string() + ": key 'image': cannot read image '" + (dir_ / "maps" / "junk.pgm").string() + "'");
+}
+
+TEST_F(GridMapTest, NegateAcceptsBooleans) {
+  write_pgm(dir_ / "maps" / "a.pgm", top_left_black());
+  const auto g = load_ros_map(write_yaml("b.yaml", "image: a.pgm\nresolution: 0.5\norigin: [0, 0, 0]\nnegate: true\n"));
+  // Negated, the white pixels are the occupied ones.
+  EXPECT_FALSE(g.occupied(0, 1));
+  EXPECT_TRUE(g.occupied(1, 1));
+  EXPECT_TRUE(g.occupied(0, 0));
+}
+
+}  // namespace
+}  // namespace smbc::sim
