@@ -185,11 +185,6 @@ Scenario load_scenario(const std::filesystem::path& path) {
     s.sensor.noise_std = r.non_negative("noise_std", s.sensor.noise_std);
     s.sensor.dropout = r.non_negative("dropout", s.sensor.dropout);
     r.done();
-    try {
-      validate(s.sensor);
-    } catch (const std::invalid_argument& e) {
-      throw ConfigError(file + ": key " + e.what());
-    }
   }
   control::RobotConfig robot_defaults;
   if (YAML::Node rc = top.optional_node("robot")) {
@@ -245,6 +240,12 @@ namespace {
 }  // namespace
 
 void validate_scenario(const Scenario& s) {
+  try {
+    validate(s.world);
+    validate(s.sensor);
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(s.source + ": key " + e.what());
+  }
   const Arena& a = s.world.arena;
   for (std::size_t i = 0; i < s.robots.size(); ++i) {
     const RobotSpec& r = s.robots[i];

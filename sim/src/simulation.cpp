@@ -43,13 +43,14 @@ bool Simulation::step(const std::function<void(const TickRecord&)>& on_tick) {
   std::vector<control::WheelSpeeds> commands(n);
   for (std::size_t i = 0; i < n; ++i) {
     const std::vector<Circle> other = others(i);
+    const WorldSnapshot world(scenario_.world, t_, other);
     const control::Pose2 truth = plants_[i].pose();
     TickRecord rec;
     rec.t = t_;
     rec.robot = i;
     rec.pose = truth;
     rec.velocity = plants_[i].velocity();
-    rec.clearance = clearance(scenario_.world, t_, truth.position(), other) - scenario_.robots[i].config.body_radius;
+    rec.clearance = world.clearance(truth.position()) - scenario_.robots[i].config.body_radius;
     RobotResult& res = result_.robots[i];
     res.min_clearance_m = std::min(res.min_clearance_m, rec.clearance);
     if (!done_[i] && rec.clearance < 0.0) {
@@ -58,7 +59,7 @@ bool Simulation::step(const std::function<void(const TickRecord&)>& on_tick) {
       res.time_s = t_;
     }
     if (!done_[i]) {
-      ranges_ = sense(scenario_.world, t_, truth, scenario_.sensor, other, rngs_[i]);
+      ranges_ = sense(world, truth, scenario_.sensor, rngs_[i]);
       const control::ControlOutput out = controllers_[i].step(
           {t_, dt, plants_[i].measured_pose(rngs_[i]), true, scenario_.robots[i].goal, ranges_});
       rec.command = out.wheels;
