@@ -1,6 +1,8 @@
 #include "sim_command.hpp"
 
+#include <array>
 #include <cmath>
+#include <sstream>
 #include <iomanip>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -33,6 +35,8 @@ void write_csv_row(std::ostream& o, const sim::TickRecord& r) {
     << tr.min_range << ',' << r.clearance << '\n';
 }
 
+sim::SimResult run_and_write(const sim::Scenario& sc, const std::filesystem::path& dir);
+
 void run_sim(const SimOptions& o) {
   sim::Scenario sc = sim::load_scenario(o.scenario);
   if (!o.controller.empty()) {
@@ -58,8 +62,12 @@ void run_sim(const SimOptions& o) {
     sc.seed = static_cast<std::uint64_t>(*o.seed);
   }
   sim::validate_scenario(sc);
+  run_and_write(sc, o.out);
+}
 
-  const std::filesystem::path dir(o.out);
+// Runs a validated scenario and writes log.csv, summary.json and trajectory.png into dir, all
+// three complete or none of them.
+sim::SimResult run_and_write(const sim::Scenario& sc, const std::filesystem::path& dir) {
   make_output_dir(dir);
   AtomicFile log(dir / "log.csv");
   std::ostream& csv = log.stream();
@@ -111,6 +119,47 @@ void run_sim(const SimOptions& o) {
             << (res.all_reached() ? "all reached" : "not all reached")
             << (res.any_collision() ? ", collision" : ", no collision") << ", t = " << res.end_time << " s -> "
             << dir.string() << "\n";
+  return res;
+}
+
+std::string cell(const sim::SimResult& r) {
+  const auto& x = r.robots.front();
+  std::ostringstream o;
+  o << std::fixed << std::setprecision(1);
+  if (r.any_collision()) {
+    o << "collision at " << x.time_s << " s";
+  } else if (r.all_reached()) {
+    o << "reached, " << x.time_s << " s, " << x.path_length_m << " m, clearance " << std::setprecision(2)
+      << x.min_clearance_m << " m";
+  } else {
+    o << "not reached in " << r.end_time << " s (" << std::setprecision(2) << (x.min_clearance_m) << " m clearance)";
+  }
+  return o.str();
+}
+
+void run_compare(const std::vector<std::string>& files, const std::string& out) {
+  const std::array kinds{control::ControllerKind::Smc, control::ControllerKind::PaperLiteral,
+                         control::ControllerKind::PotentialField};
+  std::vector<sim::Scenario> scenarios;
+  for (const auto& f : files) scenarios.push_back(sim::load_scenario(f));  // all valid before any run
+  std::ostringstream table;
+  table << "| scenario |";
+  for (auto k : kinds) table << " " << control::to_string(k) << " |";
+  table << "\n|---|---|---|---|\n";
+  for (const auto& base : scenarios) {
+    table << "| " << base.name << " |";
+    for (auto k : kinds) {
+      sim::Scenario sc = base;
+      sc.controller.kind = k;
+      const sim::SimResult r = run_and_write(sc, std::filesystem::path(out) / (sc.name + "-" + std::string(control::to_string(k))));
+      table << " " << cell(r) << " |";
+    }
+    table << "\n";
+  }
+  AtomicFile md(std::filesystem::path(out) / "table.md");
+  md.stream() << table.str();
+  md.commit();
+  std::cout << table.str();
 }
 
 }  // namespace
@@ -125,6 +174,13 @@ void add_sim_command(CLI::App& app) {
   sub->add_option("--goal", opts->goal, "Goal of the first robot: x,y")->delimiter(',')->expected(2);
   sub->add_option("--seed", opts->seed, "Seed for sensor and plant noise");
   sub->callback([opts] { run_sim(*opts); });
+
+  auto files = std::make_shared<std::vector<std::string>>();
+  auto out = std::make_shared<std::string>("out/compare");
+  CLI::App* cmp = app.add_subcommand("compare", "Run scenarios under all three controllers; write DIR/table.md and one run folder each");
+  cmp->add_option("scenarios", *files, "Scenario YAML files")->required();
+  cmp->add_option("--out", *out, "Output folder")->capture_default_str();
+  cmp->callback([files, out] { run_compare(*files, *out); });
 }
 
 }  // namespace smbc::apps

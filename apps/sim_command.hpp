@@ -4,7 +4,7 @@
 
 namespace smbc::apps {
 
-// Registers `smbc sim` on the app; the callback runs the scenario and writes the outputs.
+// Registers `smbc sim` (one scenario) and `smbc compare` (scenarios x the three controllers).
 void add_sim_command(CLI::App& app);
 
 }  // namespace smbc::apps

@@ -32,7 +32,10 @@ std::string_view to_string(ControllerKind kind);
 
 struct ControllerParams {
   ControllerKind kind = ControllerKind::Smc;
-  double k_rep = 0.05;          // force units * m^2, gain of eq. 9 (A in the paper)
+  // force units * m^2, gain of eq. 9 (A in the paper). The paper's controller is blind to it (|F|
+  // cancels in eq. 16, 21-22); it matters for the potential-field baseline, which collides at 0.05
+  // and 0.1 and neither collides nor arrives from 0.2 to 4 on the paper's scenarios (README).
+  double k_rep = 0.2;
   double goal_tolerance = 0.05; // m, the goal is reached within this distance
   DriveToGoalParams dtg;
   ObstacleAvoidanceParams oa;
