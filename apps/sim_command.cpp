@@ -137,7 +137,39 @@ std::string cell(const sim::SimResult& r) {
   return o.str();
 }
 
-void run_compare(const std::vector<std::string>& files, const std::string& out) {
+// The robustness sweep of `compare --perturb`: the first robot's start moved by dy in
+// {-0.15, 0, 0.15} m and turned by {-40, 0, 40} deg; with `noisy`, sensor noise (1 cm, 5 %
+// dropout) and plant noise (5 % wheel slip, 5 mm pose) over seeds 1 and 2. Starts that put the
+// body in an obstacle are skipped. Returns "arrived without collision / runs".
+std::string sweep(const sim::Scenario& base, bool noisy) {
+  int ok = 0, runs = 0;
+  for (double dy : {-0.15, 0.0, 0.15}) {
+    for (double dyaw : {-40.0, 0.0, 40.0}) {
+      for (std::uint64_t seed : noisy ? std::vector<std::uint64_t>{1, 2} : std::vector<std::uint64_t>{1}) {
+        sim::Scenario sc = base;
+        sc.seed = seed;
+        sc.robots[0].start.y += dy;
+        sc.robots[0].start.yaw = control::wrap_angle(sc.robots[0].start.yaw + control::deg_to_rad(dyaw));
+        if (noisy) {
+          sc.sensor.noise_std = 0.01;
+          sc.sensor.dropout = 0.05;
+          for (auto& r : sc.robots) r.noise = {0.05, 0.005};
+        }
+        try {
+          sim::validate_scenario(sc);
+        } catch (const sim::ConfigError&) {
+          continue;
+        }
+        const sim::SimResult r = sim::Simulation(sc).run();
+        ok += r.all_reached() && !r.any_collision();
+        ++runs;
+      }
+    }
+  }
+  return std::to_string(ok) + "/" + std::to_string(runs);
+}
+
+void run_compare(const std::vector<std::string>& files, const std::string& out, bool perturb, bool noisy) {
   const std::array kinds{control::ControllerKind::Smc, control::ControllerKind::PaperLiteral,
                          control::ControllerKind::PotentialField};
   std::vector<sim::Scenario> scenarios;
@@ -151,11 +183,16 @@ void run_compare(const std::vector<std::string>& files, const std::string& out) 
     for (auto k : kinds) {
       sim::Scenario sc = base;
       sc.controller.kind = k;
-      const sim::SimResult r = run_and_write(sc, std::filesystem::path(out) / (sc.name + "-" + std::string(control::to_string(k))));
-      table << " " << cell(r) << " |";
+      if (perturb) {
+        table << " " << sweep(sc, noisy) << " |";
+      } else {
+        const auto dir = std::filesystem::path(out) / (sc.name + "-" + std::string(control::to_string(k)));
+        table << " " << cell(run_and_write(sc, dir)) << " |";
+      }
     }
     table << "\n";
   }
+  make_output_dir(out);
   AtomicFile md(std::filesystem::path(out) / "table.md");
   md.stream() << table.str();
   md.commit();
@@ -180,7 +217,14 @@ void add_sim_command(CLI::App& app) {
   CLI::App* cmp = app.add_subcommand("compare", "Run scenarios under all three controllers; write DIR/table.md and one run folder each");
   cmp->add_option("scenarios", *files, "Scenario YAML files")->required();
   cmp->add_option("--out", *out, "Output folder")->capture_default_str();
-  cmp->callback([files, out] { run_compare(*files, *out); });
+  auto perturb = std::make_shared<bool>(false);
+  auto noisy = std::make_shared<bool>(false);
+  cmp->add_flag("--perturb", *perturb, "Instead of one run each, count arrivals over 9 perturbed starts");
+  cmp->add_flag("--noise", *noisy, "With --perturb: add sensor and plant noise, two seeds per start");
+  cmp->callback([=] {
+    if (*noisy && !*perturb) throw UsageError("argument --noise: needs --perturb");
+    run_compare(*files, *out, *perturb, *noisy);
+  });
 }
 
 }  // namespace smbc::apps
