@@ -22,13 +22,30 @@ AtomicFile::~AtomicFile() {
   }
 }
 
-void AtomicFile::commit() {
+void AtomicFile::close_and_check() {
   out_.flush();
   const bool ok = bool(out_);
   out_.close();
   if (!ok) throw std::runtime_error("write to '" + target_.string() + "' failed");
-  std::filesystem::rename(temp_, target_);
-  committed_ = true;
+}
+
+void AtomicFile::check_target() const {
+  std::error_code ec;
+  if (std::filesystem::exists(target_, ec) && !std::filesystem::is_regular_file(target_, ec))
+    throw std::runtime_error("cannot replace '" + target_.string() + "': it is not a regular file");
+}
+
+void AtomicFile::commit() { commit_all({this}); }
+
+void AtomicFile::commit_all(std::initializer_list<AtomicFile*> files) {
+  for (AtomicFile* f : files) {
+    f->close_and_check();
+    f->check_target();
+  }
+  for (AtomicFile* f : files) {
+    std::filesystem::rename(f->temp_, f->target_);
+    f->committed_ = true;
+  }
 }
 
 void make_output_dir(const std::filesystem::path& dir) {

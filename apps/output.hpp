@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <initializer_list>
 #include <string>
 
 namespace smbc::apps {
@@ -16,13 +17,19 @@ class AtomicFile {
   AtomicFile& operator=(const AtomicFile&) = delete;
 
   std::ofstream& stream() { return out_; }
-  const std::filesystem::path& temp_path() const { return temp_; }
   void commit();  // closes, checks for write errors, renames into place
+
+  // Commits a set of files together: all are closed and checked, and every target is checked to
+  // be replaceable, before the first is renamed; so a failure leaves none of them behind.
+  static void commit_all(std::initializer_list<AtomicFile*> files);
 
  private:
   std::filesystem::path target_, temp_;
   std::ofstream out_;
   bool committed_ = false;
+
+  void close_and_check();
+  void check_target() const;
 };
 
 // Creates the folder (and parents) or throws a runtime_error naming it.

@@ -108,13 +108,12 @@ sim::SimResult run_and_write(const sim::Scenario& sc, const std::filesystem::pat
                         (res.any_collision() ? ", collision" : "") + " | t = " + std::to_string(res.end_time).substr(0, 5) +
                         " s | path: green DTG, magenta OA";
   const cv::Mat fig = sim::plot_trajectories(sc, paths, res.end_time, caption);
-  const std::filesystem::path png = dir / "trajectory.png";
-  const std::filesystem::path png_tmp = dir / ".trajectory.tmp.png";
-  if (!cv::imwrite(png_tmp.string(), fig)) throw std::runtime_error("cannot write '" + png.string() + "'");
+  std::vector<uchar> png;
+  if (!cv::imencode(".png", fig, png)) throw std::runtime_error("cannot encode the trajectory figure");
+  AtomicFile fig_file(dir / "trajectory.png");
+  fig_file.stream().write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
 
-  log.commit();
-  sum.commit();
-  std::filesystem::rename(png_tmp, png);
+  AtomicFile::commit_all({&log, &sum, &fig_file});
   std::cout << sc.name << " [" << control::to_string(sc.controller.kind) << "]: "
             << (res.all_reached() ? "all reached" : "not all reached")
             << (res.any_collision() ? ", collision" : ", no collision") << ", t = " << res.end_time << " s -> "

@@ -13,6 +13,15 @@ using control::Vec2;
 
 namespace {
 
+// The parameter structs' validate() functions throw "KEY: PROBLEM"; here that becomes
+// "FILE: key 'KEY': PROBLEM", the format of every other configuration error.
+[[noreturn]] void rethrow_keyed(const std::string& file, const std::invalid_argument& e) {
+  const std::string m = e.what();
+  const auto colon = m.find(": ");
+  if (colon == std::string::npos) throw ConfigError(file + ": " + m);
+  config_fail(file, m.substr(0, colon), m.substr(colon + 2));
+}
+
 std::string index_key(const std::string& key, std::size_t i) { return key + "[" + std::to_string(i) + "]"; }
 
 Vec2 read_point(const YAML::Node& n, const std::string& file, const std::string& key) {
@@ -96,7 +105,7 @@ void read_world(MapReader& top, World& w, const std::filesystem::path& dir) {
       try {
         w.grids.push_back(load_ros_map(p));
       } catch (const std::exception& e) {
-        throw ConfigError(e.what());
+        config_fail(file, key, e.what());
       }
     }
   }
@@ -244,7 +253,7 @@ void validate_scenario(const Scenario& s) {
     validate(s.world);
     validate(s.sensor);
   } catch (const std::invalid_argument& e) {
-    throw ConfigError(s.source + ": key " + e.what());
+    rethrow_keyed(s.source, e);
   }
   const Arena& a = s.world.arena;
   for (std::size_t i = 0; i < s.robots.size(); ++i) {
@@ -252,7 +261,7 @@ void validate_scenario(const Scenario& s) {
     try {
       control::validate(s.controller, r.config);
     } catch (const std::invalid_argument& e) {
-      throw ConfigError(s.source + ": key " + e.what());
+      rethrow_keyed(s.source, e);
     }
     auto inside_arena = [&](Vec2 p, double margin) {
       return p.x() >= a.xmin + margin && p.x() <= a.xmax - margin && p.y() >= a.ymin + margin &&

@@ -1,0 +1,563 @@
+// End-to-end tests of `smbc sim`: they run the built executable (SMBC_EXE) on the shipped
+// scenarios, each in a fresh temporary output folder, and check
+//   1. the outputs: log.csv (header, rows, numbers), summary.json (keys and their agreement
+//      with the log), trajectory.png (a PNG of some size);
+//   2. the options: --controller, --start, --goal, --seed;
+//   3. bad input: exit code 2 and one line "smbc: error: ..." naming what is wrong, and no
+//      outputs at all after a failed run (no partial set, no temporary files);
+//   4. the closed loop: the default controller reaches every paper scenario's goal without a
+//      collision, and the summed potential field stalls in the trap.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <array>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <numbers>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path kSource = SMBC_SOURCE_DIR;
+const fs::path kExe = SMBC_EXE;
+const fs::path kScenarios = kSource / "datasets" / "scenarios";
+
+constexpr const char* kHeader =
+    "t,robot,x,y,yaw,v,omega,v_R,v_L,v_ref,phi_ref,dphi_oa,dphi_dtg,A,B,f_obs,min_range,clearance";
+
+// A fresh folder under the system temp folder, removed at the end of the test.
+class TempDir {
+ public:
+  TempDir() {
+    static std::atomic<int> counter{0};
+    std::random_device rd;
+    const auto now = std::chrono::steady_clock::now().time_since_epoch().count();
+    for (int attempt = 0; attempt < 100; ++attempt) {
+      const fs::path p = fs::temp_directory_path() /
+                         ("smbc_sim_command_test_" + std::to_string(::getpid()) + "_" +
+                          std::to_string(counter++) + "_" + std::to_string(now) + "_" + std::to_string(rd()));
+      if (fs::create_directory(p)) {
+        path_ = p;
+        return;
+      }
+    }
+    throw std::runtime_error("cannot make a temp folder");
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+  }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  const fs::path& path() const { return path_; }
+
+ private:
+  fs::path path_;
+};
+
+std::string quote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) {
+    if (c == '\'')
+      out += "'\\''";
+    else
+      out += c;
+  }
+  return out + "'";
+}
+
+std::string read_text(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+struct RunResult {
+  int exit_code = -1;
+  std::string out;
+  std::string err;
+};
+
+// Runs `smbc ARGS` (args already quoted as needed); stdout through popen, stderr to a temp file.
+RunResult run(const std::string& args) {
+  TempDir errdir;
+  const fs::path errfile = errdir.path() / "stderr.txt";
+  const std::string cmd = quote(kExe.string()) + " " + args + " 2>" + quote(errfile.string());
+  RunResult r;
+  FILE* pipe = ::popen(cmd.c_str(), "r");
+  if (!pipe) {
+    ADD_FAILURE() << "popen failed: " << cmd;
+    return r;
+  }
+  std::array<char, 4096> buf{};
+  std::size_t n = 0;
+  while ((n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0) r.out.append(buf.data(), n);
+  const int status = ::pclose(pipe);
+  r.exit_code = (status != -1 && WIFEXITED(status)) ? WEXITSTATUS(status) : -1;
+  r.err = read_text(errfile);
+  return r;
+}
+
+std::string sim_args(const std::string& scenario, const fs::path& out, const std::string& extra = "") {
+  return "sim " + quote((kScenarios / scenario).string()) + " --out " + quote(out.string()) +
+         (extra.empty() ? "" : " " + extra);
+}
+
+// stderr is exactly one line, "smbc: error: ...\n".
+void expect_one_error_line(const RunResult& r) {
+  EXPECT_EQ(r.err.rfind("smbc: error:", 0), 0u) << "stderr: " << r.err;
+  ASSERT_FALSE(r.err.empty());
+  EXPECT_EQ(r.err.back(), '\n') << r.err;
+  EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << "stderr is more than one line: " << r.err;
+}
+
+// The names of everything in dir (empty when dir does not exist).
+std::vector<std::string> entries(const fs::path& dir) {
+  std::vector<std::string> names;
+  if (!fs::exists(dir)) return names;
+  for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
+  return names;
+}
+
+std::string join(const std::vector<std::string>& v) {
+  std::string s;
+  for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
+  return s;
+}
+
+void expect_no_temp_files(const fs::path& dir) {
+  for (const std::string& name : entries(dir))
+    EXPECT_EQ(name.find(".tmp"), std::string::npos) << "leftover temporary file " << (dir / name);
+}
+
+void expect_no_outputs(const fs::path& dir) {
+  for (const char* f : {"log.csv", "summary.json", "trajectory.png"})
+    EXPECT_FALSE(fs::exists(dir / f)) << (dir / f) << " exists after a failed run";
+  expect_no_temp_files(dir);
+}
+
+struct Csv {
+  std::string header;
+  std::vector<std::vector<double>> rows;
+};
+
+Csv read_csv(const fs::path& p) {
+  Csv csv;
+  std::ifstream in(p);
+  std::getline(in, csv.header);
+  std::string line;
+  while (std::getline(in, line)) {
+    std::vector<double> row;
+    std::stringstream ss(line);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) {
+      char* end = nullptr;
+      const double v = std::strtod(cell.c_str(), &end);  // accepts "inf" (min_range with no hit)
+      EXPECT_TRUE(end != cell.c_str() && *end == '\0') << "not a number: '" << cell << "' in " << line;
+      row.push_back(v);
+    }
+    csv.rows.push_back(std::move(row));
+  }
+  return csv;
+}
+
+enum Col { T, ROBOT, X, Y, YAW, V, OMEGA, V_R, V_L, V_REF, PHI_REF, DPHI_OA, DPHI_DTG, A, B, F_OBS, MIN_RANGE, CLEARANCE };
+constexpr std::size_t kColumns = 18;
+
+nlohmann::json read_json(const fs::path& p) {
+  const std::string text = read_text(p);
+  try {
+    return nlohmann::json::parse(text);
+  } catch (const nlohmann::json::exception& e) {
+    ADD_FAILURE() << p << " is not JSON: " << e.what();
+    return {};
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// (a) The outputs of one run.
+
+TEST(SimCommand, DoorsWritesLogSummaryAndPlot) {
+  ASSERT_TRUE(fs::exists(kExe)) << kExe;
+  TempDir tmp;
+  const fs::path out = tmp.path() / "out";
+  const RunResult r = run(sim_args("doors.yaml", out));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+  EXPECT_NE(r.out.find("doors"), std::string::npos) << r.out;
+
+  // log.csv
+  ASSERT_TRUE(fs::is_regular_file(out / "log.csv"));
+  const Csv csv = read_csv(out / "log.csv");
+  EXPECT_EQ(csv.header, kHeader);
+  ASSERT_GT(csv.rows.size(), 100u);
+  for (const auto& row : csv.rows) ASSERT_EQ(row.size(), kColumns);
+  // The first row is the scenario's start: (0.5, 2.0), yaw 0, at rest, t = 0.
+  EXPECT_DOUBLE_EQ(csv.rows.front()[T], 0.0);
+  EXPECT_DOUBLE_EQ(csv.rows.front()[X], 0.5);
+  EXPECT_DOUBLE_EQ(csv.rows.front()[Y], 2.0);
+  EXPECT_DOUBLE_EQ(csv.rows.front()[YAW], 0.0);
+  EXPECT_DOUBLE_EQ(csv.rows.front()[V], 0.0);
+  double path = 0.0, min_clearance = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < csv.rows.size(); ++i) {
+    const auto& row = csv.rows[i];
+    EXPECT_EQ(row[ROBOT], 0.0);
+    if (i > 0) {
+      // One row per tick of dt = 0.02 s: t_i = 0.02 i.
+      EXPECT_NEAR(row[T], 0.02 * static_cast<double>(i), 1e-6);
+      path += std::hypot(row[X] - csv.rows[i - 1][X], row[Y] - csv.rows[i - 1][Y]);
+    }
+    // Inside the 6 x 4 m arena, wheels within max_wheel_speed = 0.4 m/s, weights in [0, 1].
+    EXPECT_GT(row[X], 0.0);
+    EXPECT_LT(row[X], 6.0);
+    EXPECT_GT(row[Y], 0.0);
+    EXPECT_LT(row[Y], 4.0);
+    EXPECT_LE(std::abs(row[V_R]), 0.4 + 1e-9);
+    EXPECT_LE(std::abs(row[V_L]), 0.4 + 1e-9);
+    EXPECT_LE(row[V_REF], 0.3 + 1e-9);  // controller.v_max
+    EXPECT_GE(row[A], 0.0);
+    EXPECT_LE(row[A], 1.0);
+    EXPECT_GE(row[B], 0.0);
+    EXPECT_LE(row[B], 1.0);
+    EXPECT_GE(row[F_OBS], 0.0);
+    EXPECT_GE(row[MIN_RANGE], 0.0);
+    min_clearance = std::min(min_clearance, row[CLEARANCE]);
+  }
+  // The last observation is within reach of the goal (5.5, 2.0).
+  EXPECT_LT(std::hypot(csv.rows.back()[X] - 5.5, csv.rows.back()[Y] - 2.0), 0.1);
+
+  // summary.json
+  ASSERT_TRUE(fs::is_regular_file(out / "summary.json"));
+  const nlohmann::json s = read_json(out / "summary.json");
+  ASSERT_TRUE(s.is_object());
+  ASSERT_TRUE(s.contains("all_reached"));
+  ASSERT_TRUE(s.contains("any_collision"));
+  EXPECT_EQ(s["all_reached"], true);
+  EXPECT_EQ(s["any_collision"], false);
+  EXPECT_EQ(s.value("scenario", ""), "doors");
+  EXPECT_EQ(s.value("controller", ""), "smc");
+  EXPECT_EQ(s.value("seed", -1), 1);
+  ASSERT_TRUE(s.contains("robots"));
+  ASSERT_TRUE(s["robots"].is_array());
+  ASSERT_EQ(s["robots"].size(), 1u);
+  const nlohmann::json& r0 = s["robots"][0];
+  for (const char* key : {"reached", "collided", "time_s", "path_length_m", "min_clearance_m"})
+    ASSERT_TRUE(r0.contains(key)) << key;
+  EXPECT_EQ(r0["reached"], true);
+  EXPECT_EQ(r0["collided"], false);
+  const double time_s = r0["time_s"].get<double>();
+  const double path_m = r0["path_length_m"].get<double>();
+  const double min_clear_m = r0["min_clearance_m"].get<double>();
+  // Arrival is the time of the last observation.
+  EXPECT_NEAR(time_s, csv.rows.back()[T], 1e-6);
+  // The path through the logged poses, plus at most one last step (v <= 0.4 m/s, 0.02 s).
+  EXPECT_GE(path_m, path - 1e-6);
+  EXPECT_LE(path_m, path + 0.4 * 0.02 + 1e-6);
+  // The straight line is 5 m; the doors make it longer.
+  EXPECT_GT(path_m, 5.0);
+  // The smallest clearance is the smallest logged one, and positive (no collision).
+  EXPECT_NEAR(min_clear_m, min_clearance, 1e-6);
+  EXPECT_GT(min_clear_m, 0.0);
+
+  // trajectory.png
+  ASSERT_TRUE(fs::is_regular_file(out / "trajectory.png"));
+  const std::string png = read_text(out / "trajectory.png");
+  EXPECT_GT(png.size(), 10u * 1024u);
+  ASSERT_GE(png.size(), 24u);
+  EXPECT_EQ(png.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
+  EXPECT_EQ(png.substr(12, 4), "IHDR");
+  const auto be32 = [&](std::size_t at) {
+    return (static_cast<std::uint32_t>(static_cast<unsigned char>(png[at])) << 24) |
+           (static_cast<std::uint32_t>(static_cast<unsigned char>(png[at + 1])) << 16) |
+           (static_cast<std::uint32_t>(static_cast<unsigned char>(png[at + 2])) << 8) |
+           static_cast<std::uint32_t>(static_cast<unsigned char>(png[at + 3]));
+  };
+  EXPECT_GT(be32(16), 100u);  // width
+  EXPECT_GT(be32(20), 100u);  // height
+
+  // A successful run leaves no temporary files behind.
+  expect_no_temp_files(out);
+  EXPECT_EQ(entries(out).size(), 3u) << join(entries(out));
+}
+
+TEST(SimCommand, SameSeedSameLog) {
+  TempDir tmp;
+  const RunResult a = run(sim_args("moving.yaml", tmp.path() / "a"));
+  const RunResult b = run(sim_args("moving.yaml", tmp.path() / "b"));
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  ASSERT_EQ(b.exit_code, 0) << b.err;
+  EXPECT_EQ(read_text(tmp.path() / "a" / "log.csv"), read_text(tmp.path() / "b" / "log.csv"));
+}
+
+TEST(SimCommand, SeedOption) {
+  TempDir tmp;
+  const RunResult r = run(sim_args("stationary.yaml", tmp.path() / "out", "--seed 7"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(read_json(tmp.path() / "out" / "summary.json").value("seed", -1), 7);
+  const RunResult bad = run(sim_args("stationary.yaml", tmp.path() / "bad", "--seed -1"));
+  EXPECT_EQ(bad.exit_code, 2) << bad.err;
+  expect_one_error_line(bad);
+  EXPECT_NE(bad.err.find("--seed"), std::string::npos) << bad.err;
+  expect_no_outputs(tmp.path() / "bad");
+}
+
+// ---------------------------------------------------------------------------------------------
+// (b) Every controller runs and the summary names it.
+
+TEST(SimCommand, EveryController) {
+  for (const char* c : {"smc", "paper-literal", "potential-field"}) {
+    SCOPED_TRACE(c);
+    TempDir tmp;
+    const fs::path out = tmp.path() / "out";
+    const RunResult r = run(sim_args("doors.yaml", out, std::string("--controller ") + c));
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(r.err, "");
+    const nlohmann::json s = read_json(out / "summary.json");
+    EXPECT_EQ(s.value("controller", ""), c);
+    EXPECT_TRUE(fs::is_regular_file(out / "log.csv"));
+    EXPECT_TRUE(fs::is_regular_file(out / "trajectory.png"));
+    EXPECT_GT(read_csv(out / "log.csv").rows.size(), 1u);
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// (c) --start and --goal.
+
+TEST(SimCommand, StartAndGoalOverride) {
+  TempDir tmp;
+  const fs::path out = tmp.path() / "out";
+  // doors.yaml starts at (0.5, 2.0, 0 deg) and aims at (5.5, 2.0).
+  const RunResult r = run(sim_args("doors.yaml", out, "--start 0.5,1.0,90 --goal 5.5,1.5"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Csv csv = read_csv(out / "log.csv");
+  ASSERT_FALSE(csv.rows.empty());
+  EXPECT_DOUBLE_EQ(csv.rows.front()[X], 0.5);
+  EXPECT_DOUBLE_EQ(csv.rows.front()[Y], 1.0);
+  EXPECT_NEAR(csv.rows.front()[YAW], std::numbers::pi / 2.0, 1e-6);  // 90 deg
+  const nlohmann::json s = read_json(out / "summary.json");
+  EXPECT_EQ(s["all_reached"], true);
+  // It stopped at the new goal, 0.5 m from the scenario's.
+  EXPECT_LT(std::hypot(csv.rows.back()[X] - 5.5, csv.rows.back()[Y] - 1.5), 0.1);
+}
+
+TEST(SimCommand, GoalOutsideTheArena) {
+  TempDir tmp;
+  const fs::path out = tmp.path() / "out";
+  const RunResult r = run(sim_args("doors.yaml", out, "--goal 7,2"));  // the arena is 6 x 4 m
+  EXPECT_EQ(r.exit_code, 2);
+  expect_one_error_line(r);
+  EXPECT_NE(r.err.find("--goal"), std::string::npos) << r.err;
+  EXPECT_TRUE(entries(out).empty()) << join(entries(out));
+  EXPECT_EQ(entries(tmp.path()).size(), fs::exists(out) ? 1u : 0u) << join(entries(tmp.path()));
+
+  // The same with an existing, empty output folder: it stays empty.
+  const fs::path out2 = tmp.path() / "existing";
+  fs::create_directory(out2);
+  const RunResult r2 = run(sim_args("doors.yaml", out2, "--goal 7,2"));
+  EXPECT_EQ(r2.exit_code, 2);
+  EXPECT_TRUE(entries(out2).empty()) << join(entries(out2));
+}
+
+TEST(SimCommand, StartInsideAnObstacle) {
+  TempDir tmp;
+  const fs::path out = tmp.path() / "out";
+  // doors.yaml has a circle of radius 0.25 m at (3.0, 2.0).
+  const RunResult r = run(sim_args("doors.yaml", out, "--start 3.0,2.0,0"));
+  EXPECT_EQ(r.exit_code, 2);
+  expect_one_error_line(r);
+  EXPECT_NE(r.err.find("--start"), std::string::npos) << r.err;
+  EXPECT_TRUE(entries(out).empty()) << join(entries(out));
+}
+
+// ---------------------------------------------------------------------------------------------
+// (d) Bad arguments.
+
+TEST(SimCommand, UnknownController) {
+  TempDir tmp;
+  const fs::path out = tmp.path() / "out";
+  const RunResult r = run(sim_args("doors.yaml", out, "--controller pid"));
+  EXPECT_EQ(r.exit_code, 2);
+  expect_one_error_line(r);
+  EXPECT_NE(r.err.find("--controller"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("pid"), std::string::npos) << r.err;
+  EXPECT_TRUE(entries(out).empty()) << join(entries(out));
+}
+
+TEST(SimCommand, MissingScenarioFile) {
+  TempDir tmp;
+  const fs::path out = tmp.path() / "out";
+  const fs::path missing = tmp.path() / "no_such_scenario.yaml";
+  const RunResult r = run("sim " + quote(missing.string()) + " --out " + quote(out.string()));
+  EXPECT_EQ(r.exit_code, 2);
+  expect_one_error_line(r);
+  EXPECT_NE(r.err.find(missing.string()), std::string::npos) << r.err;
+  EXPECT_TRUE(entries(out).empty()) << join(entries(out));
+}
+
+TEST(SimCommand, BadScenarioFileNamesFileAndKey) {
+  TempDir tmp;
+  const fs::path scenario = tmp.path() / "bad.yaml";
+  {
+    std::string text = read_text(kScenarios / "stationary.yaml");
+    text += "colour: red\n";  // an unknown key
+    std::ofstream(scenario) << text;
+  }
+  const fs::path out = tmp.path() / "out";
+  const RunResult r = run("sim " + quote(scenario.string()) + " --out " + quote(out.string()));
+  EXPECT_EQ(r.exit_code, 2);
+  expect_one_error_line(r);
+  EXPECT_NE(r.err.find(scenario.string()), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("colour"), std::string::npos) << r.err;
+  EXPECT_TRUE(entries(out).empty()) << join(entries(out));
+}
+
+TEST(SimCommand, StartWithTwoNumbers) {
+  TempDir tmp;
+  const fs::path out = tmp.path() / "out";
+  const RunResult r = run(sim_args("doors.yaml", out, "--start 1,2"));
+  EXPECT_EQ(r.exit_code, 2);
+  expect_one_error_line(r);
+  EXPECT_NE(r.err.find("--start"), std::string::npos) << r.err;
+  EXPECT_TRUE(entries(out).empty()) << join(entries(out));
+}
+
+TEST(SimCommand, GoalNotANumber) {
+  TempDir tmp;
+  const fs::path out = tmp.path() / "out";
+  const RunResult r = run(sim_args("doors.yaml", out, "--goal 5,abc"));
+  EXPECT_EQ(r.exit_code, 2);
+  expect_one_error_line(r);
+  EXPECT_NE(r.err.find("--goal"), std::string::npos) << r.err;
+  EXPECT_TRUE(entries(out).empty()) << join(entries(out));
+}
+
+TEST(SimCommand, OutUnderARegularFile) {
+  TempDir tmp;
+  const fs::path file = tmp.path() / "plain_file";
+  std::ofstream(file) << "not a folder\n";
+  const fs::path out = file / "out";
+  const RunResult r = run(sim_args("doors.yaml", out));
+  EXPECT_EQ(r.exit_code, 2);
+  expect_one_error_line(r);
+  EXPECT_NE(r.err.find("--out"), std::string::npos) << r.err;
+  EXPECT_EQ(read_text(file), "not a folder\n");
+  EXPECT_EQ(entries(tmp.path()).size(), 1u) << join(entries(tmp.path()));
+}
+
+TEST(SimCommand, NoSubcommandOrUnknownOption) {
+  const RunResult none = run("");
+  EXPECT_EQ(none.exit_code, 2);
+  TempDir tmp;
+  const RunResult unknown = run(sim_args("doors.yaml", tmp.path() / "out", "--frobnicate"));
+  EXPECT_EQ(unknown.exit_code, 2);
+  expect_one_error_line(unknown);
+  EXPECT_TRUE(entries(tmp.path() / "out").empty());
+}
+
+// ---------------------------------------------------------------------------------------------
+// (e) No half-written outputs: a run that fails while writing leaves none of its outputs and no
+// temporary files. Running as root, a read-only folder would not stop the writes; a folder
+// standing where an output file goes does.
+
+class FailedWrite : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(FailedWrite, LeavesNoOutputsAndNoTemporaryFiles) {
+  const std::string blocked = GetParam();
+  TempDir tmp;
+  const fs::path out = tmp.path() / "out";
+  fs::create_directories(out / blocked);  // a folder where this output file goes
+  const RunResult r = run(sim_args("stationary.yaml", out));
+  EXPECT_EQ(r.exit_code, 1) << "a write failure is a runtime failure; stderr: " << r.err;
+  expect_one_error_line(r);
+  for (const char* f : {"log.csv", "summary.json", "trajectory.png"}) {
+    if (blocked == f) {
+      EXPECT_TRUE(fs::is_directory(out / f));  // untouched
+      EXPECT_TRUE(fs::is_empty(out / f));
+    } else {
+      EXPECT_FALSE(fs::exists(out / f)) << (out / f) << " was left behind by a failed run";
+    }
+  }
+  expect_no_temp_files(out);
+  EXPECT_EQ(entries(out).size(), 1u) << "left in the output folder: " << join(entries(out));
+}
+
+INSTANTIATE_TEST_SUITE_P(SimCommand, FailedWrite, ::testing::Values("log.csv", "summary.json", "trajectory.png"),
+                         [](const ::testing::TestParamInfo<const char*>& info) {
+                           std::string name = info.param;
+                           for (char& c : name)
+                             if (c == '.') c = '_';
+                           return name;
+                         });
+
+TEST(SimCommand, FailedConfigRunsLeaveNothing) {
+  TempDir tmp;
+  const std::vector<std::string> bad = {"--goal 7,2", "--goal 3.0,2.0", "--controller pid", "--start 1,2",
+                                        "--start 0,2,0"};
+  for (std::size_t i = 0; i < bad.size(); ++i) {
+    SCOPED_TRACE(bad[i]);
+    const fs::path out = tmp.path() / ("out" + std::to_string(i));
+    fs::create_directory(out);
+    const RunResult r = run(sim_args("doors.yaml", out, bad[i]));
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    expect_no_outputs(out);
+    EXPECT_TRUE(entries(out).empty()) << join(entries(out));
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// (f) The closed loop on the paper's scenarios.
+
+class PaperScenario : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(PaperScenario, SmcReachesTheGoalWithoutCollision) {
+  TempDir tmp;
+  const fs::path out = tmp.path() / "out";
+  const RunResult r = run(sim_args(std::string(GetParam()) + ".yaml", out));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json s = read_json(out / "summary.json");
+  EXPECT_EQ(s.value("controller", ""), "smc");
+  EXPECT_EQ(s["all_reached"], true) << s.dump();
+  EXPECT_EQ(s["any_collision"], false) << s.dump();
+  ASSERT_TRUE(s["robots"].is_array());
+  for (const auto& robot : s["robots"]) {
+    EXPECT_EQ(robot["reached"], true);
+    EXPECT_EQ(robot["collided"], false);
+    EXPECT_GT(robot["min_clearance_m"].get<double>(), 0.0);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(SimCommand, PaperScenario,
+                         ::testing::Values("stationary", "doors", "cluster", "passage", "moving", "spiral", "trap"),
+                         [](const ::testing::TestParamInfo<const char*>& info) { return std::string(info.param); });
+
+TEST(SimCommand, PotentialFieldStallsInTheTrap) {
+  TempDir tmp;
+  const fs::path out = tmp.path() / "out";
+  const RunResult r = run(sim_args("trap.yaml", out, "--controller potential-field"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json s = read_json(out / "summary.json");
+  EXPECT_EQ(s.value("controller", ""), "potential-field");
+  EXPECT_EQ(s["all_reached"], false) << s.dump();
+  ASSERT_EQ(s["robots"].size(), 1u);
+  EXPECT_EQ(s["robots"][0]["reached"], false);
+  // It stays on the near side of the cup's bottom (x = 3.0); the goal is at x = 4.5.
+  const Csv csv = read_csv(out / "log.csv");
+  ASSERT_FALSE(csv.rows.empty());
+  EXPECT_LT(csv.rows.back()[X], 3.0);
+}
+
+}  // namespace

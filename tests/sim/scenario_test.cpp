@@ -1,0 +1,652 @@
+// Tests of load_scenario / validate_scenario: the shipped scenarios load; every key of a
+// scenario file lands in its struct field (with the unit conversions, degrees to radians);
+// and bad input throws ConfigError with one message that names the file, the key and the
+// problem (DESIGN.md, "Configuration").
+#include "smbc/sim/scenario.hpp"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <initializer_list>
+#include <numbers>
+#include <random>
+#include <string>
+#include <unistd.h>
+#include <variant>
+#include <vector>
+
+namespace smbc::sim {
+namespace {
+
+namespace fs = std::filesystem;
+constexpr double kPi = std::numbers::pi;
+constexpr double kDeg = kPi / 180.0;
+
+// A fresh folder under the system temp folder, removed at the end of the test.
+class TempDir {
+ public:
+  TempDir() {
+    static std::atomic<int> counter{0};
+    std::random_device rd;
+    const auto now = std::chrono::steady_clock::now().time_since_epoch().count();
+    for (int attempt = 0; attempt < 100; ++attempt) {
+      const fs::path p = fs::temp_directory_path() /
+                         ("smbc_scenario_test_" + std::to_string(::getpid()) + "_" + std::to_string(counter++) + "_" +
+                          std::to_string(now) + "_" + std::to_string(rd()));
+      if (fs::create_directory(p)) {
+        path_ = p;
+        return;
+      }
+    }
+    throw std::runtime_error("cannot make a temp folder");
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+  }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+
+  const fs::path& path() const { return path_; }
+
+  fs::path write(const std::string& name, const std::string& text) const {
+    const fs::path p = path_ / name;
+    std::ofstream out(p, std::ios::binary);
+    out << text;
+    return p;
+  }
+
+ private:
+  fs::path path_;
+};
+
+// A valid, small world for the error cases to break one thing at a time.
+constexpr const char* kArena = "arena: {xmin: 0, ymin: 0, xmax: 4, ymax: 3}\n";
+constexpr const char* kOneRobot =
+    "robots:\n"
+    "  - name: a\n"
+    "    start: {x: 0.5, y: 1.5, yaw_deg: 0}\n"
+    "    goal: {x: 3.5, y: 1.5}\n";
+
+// Loads `file` expecting a ConfigError whose message contains the file name and every one of
+// `parts` (the key and the problem). Returns the message for further checks.
+std::string expect_config_error(const fs::path& file, std::initializer_list<std::string> parts) {
+  try {
+    (void)load_scenario(file);
+  } catch (const ConfigError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find(file.string()), std::string::npos) << "message does not name the file: " << msg;
+    for (const std::string& p : parts) EXPECT_NE(msg.find(p), std::string::npos) << "missing '" << p << "' in: " << msg;
+    EXPECT_EQ(msg.find('\n'), std::string::npos) << "message is not one line: " << msg;
+    return msg;
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << "expected smbc::sim::ConfigError, got another exception: " << e.what();
+    return {};
+  }
+  ADD_FAILURE() << "expected smbc::sim::ConfigError for " << file << ", but it loaded";
+  return {};
+}
+
+// ---------------------------------------------------------------------------------------------
+// The shipped scenarios.
+
+TEST(Scenario, EveryShippedScenarioLoads) {
+  const fs::path dir = fs::path(SMBC_SOURCE_DIR) / "datasets" / "scenarios";
+  ASSERT_TRUE(fs::is_directory(dir)) << dir;
+  int count = 0;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    if (entry.path().extension() != ".yaml") continue;
+    SCOPED_TRACE(entry.path().string());
+    ++count;
+    Scenario s;
+    ASSERT_NO_THROW(s = load_scenario(entry.path())) << entry.path();
+    EXPECT_EQ(s.source, entry.path().string());
+    EXPECT_FALSE(s.name.empty());
+    EXPECT_FALSE(s.robots.empty());
+    EXPECT_GT(s.dt, 0.0);
+    EXPECT_GT(s.duration, s.dt);
+    EXPECT_NO_THROW(validate_scenario(s));
+  }
+  EXPECT_GE(count, 7);  // stationary, doors, cluster, passage, moving, spiral, trap
+}
+
+TEST(Scenario, PaperScenariosHaveTheirObstacles) {
+  const fs::path dir = fs::path(SMBC_SOURCE_DIR) / "datasets" / "scenarios";
+  for (const char* name : {"stationary", "doors", "cluster", "passage", "spiral", "trap"}) {
+    SCOPED_TRACE(name);
+    const Scenario s = load_scenario(dir / (std::string(name) + ".yaml"));
+    EXPECT_EQ(s.name, name);
+    EXPECT_FALSE(s.world.obstacles.empty());
+    EXPECT_EQ(s.robots.size(), 1u);
+  }
+  const Scenario moving = load_scenario(dir / "moving.yaml");
+  EXPECT_EQ(moving.world.moving.size(), 4u);  // MO1..MO4
+}
+
+// ---------------------------------------------------------------------------------------------
+// Field values.
+
+TEST(Scenario, EveryFieldLandsInItsStruct) {
+  TempDir tmp;
+  const fs::path file = tmp.write("full.yaml", R"(
+name: full
+description: "every key"
+dt: 0.05
+duration: 12.5
+seed: 42
+arena: {xmin: -1, ymin: -2, xmax: 5, ymax: 4, walls: false}
+obstacles:
+  - {type: circle, x: 2.0, y: 1.0, radius: 0.3}
+  - {type: box, x: 3.0, y: -1.0, width: 0.4, height: 0.6, yaw_deg: 30}
+  - {type: polygon, points: [[0, 2], [1, 2], [0.5, 3]]}
+moving_obstacles:
+  - {type: circle, radius: 0.15, path: [[4, 3], [4, -1]], speed: 0.25, mode: loop, start_time: 2}
+  - {type: box, width: 0.2, height: 0.3, path: [[-0.5, 3.5], [1.5, 3.5]]}
+sensor: {rays: 8, fov_deg: 180, max_range: 1.2, noise_std: 0.01, dropout: 0.05}
+controller:
+  type: potential-field
+  k_rep: 0.07
+  k_att: 1.5
+  goal_tolerance: 0.08
+  dtg_d_r: 0.1
+  dtg_d_phi: 0.2
+  oa_d_r: 2.5
+  oa_d_phi: 3.5
+  weight: linear
+  side_hysteresis: 0.3
+  d_safe: 0.5
+  stop_margin: 0.04
+  gamma_max_deg: 45
+  v_max: 0.25
+  accel: 0.4
+  obstacle_min_scale: 0.5
+  motion_d_r: 7
+  motion_d_phi: 3
+  lookahead: 0.25
+  max_ref_error: 0.12
+robot: {axle_length: 0.25, wheel_radius: 0.04, body_radius: 0.12, max_wheel_speed: 0.5, max_wheel_accel: 3.0}
+robots:
+  - name: first
+    start: {x: 0.0, y: 0.0, yaw_deg: 90}
+    goal: {x: 4.5, y: 1.0}
+    noise: {wheel_speed_std: 0.02, pose_std: 0.005}
+  - start: {x: 1.0, y: -1.5, yaw_deg: 270}
+    goal: {x: -0.5, y: -1.5}
+    robot: {body_radius: 0.11}
+)");
+  Scenario s;
+  ASSERT_NO_THROW(s = load_scenario(file));
+  EXPECT_EQ(s.source, file.string());
+  EXPECT_EQ(s.name, "full");
+  EXPECT_EQ(s.description, "every key");
+  EXPECT_DOUBLE_EQ(s.dt, 0.05);
+  EXPECT_DOUBLE_EQ(s.duration, 12.5);
+  EXPECT_EQ(s.seed, 42u);
+
+  const Arena& a = s.world.arena;
+  EXPECT_DOUBLE_EQ(a.xmin, -1.0);
+  EXPECT_DOUBLE_EQ(a.ymin, -2.0);
+  EXPECT_DOUBLE_EQ(a.xmax, 5.0);
+  EXPECT_DOUBLE_EQ(a.ymax, 4.0);
+  EXPECT_FALSE(a.walls);
+
+  ASSERT_EQ(s.world.obstacles.size(), 3u);
+  ASSERT_TRUE(std::holds_alternative<Circle>(s.world.obstacles[0]));
+  const auto& c = std::get<Circle>(s.world.obstacles[0]);
+  EXPECT_DOUBLE_EQ(c.center.x(), 2.0);
+  EXPECT_DOUBLE_EQ(c.center.y(), 1.0);
+  EXPECT_DOUBLE_EQ(c.radius, 0.3);
+  ASSERT_TRUE(std::holds_alternative<Box>(s.world.obstacles[1]));
+  const auto& b = std::get<Box>(s.world.obstacles[1]);
+  EXPECT_DOUBLE_EQ(b.center.x(), 3.0);
+  EXPECT_DOUBLE_EQ(b.center.y(), -1.0);
+  EXPECT_DOUBLE_EQ(b.size.x(), 0.4);
+  EXPECT_DOUBLE_EQ(b.size.y(), 0.6);
+  EXPECT_NEAR(b.yaw, 30.0 * kDeg, 1e-12);  // pi / 6
+  ASSERT_TRUE(std::holds_alternative<Polygon>(s.world.obstacles[2]));
+  const auto& poly = std::get<Polygon>(s.world.obstacles[2]);
+  ASSERT_EQ(poly.points.size(), 3u);
+  EXPECT_DOUBLE_EQ(poly.points[0].x(), 0.0);
+  EXPECT_DOUBLE_EQ(poly.points[0].y(), 2.0);
+  EXPECT_DOUBLE_EQ(poly.points[1].x(), 1.0);
+  EXPECT_DOUBLE_EQ(poly.points[2].x(), 0.5);
+  EXPECT_DOUBLE_EQ(poly.points[2].y(), 3.0);
+
+  ASSERT_EQ(s.world.moving.size(), 2u);
+  const MovingObstacle& m = s.world.moving[0];
+  ASSERT_TRUE(std::holds_alternative<Circle>(m.shape));
+  EXPECT_DOUBLE_EQ(std::get<Circle>(m.shape).radius, 0.15);
+  EXPECT_DOUBLE_EQ(std::get<Circle>(m.shape).center.norm(), 0.0);  // placed by the path
+  ASSERT_EQ(m.path.size(), 2u);
+  EXPECT_DOUBLE_EQ(m.path[0].x(), 4.0);
+  EXPECT_DOUBLE_EQ(m.path[0].y(), 3.0);
+  EXPECT_DOUBLE_EQ(m.path[1].y(), -1.0);
+  EXPECT_DOUBLE_EQ(m.speed, 0.25);
+  EXPECT_EQ(m.mode, MovingObstacle::Mode::Loop);
+  EXPECT_DOUBLE_EQ(m.start_time, 2.0);
+  const MovingObstacle& m2 = s.world.moving[1];  // defaults
+  ASSERT_TRUE(std::holds_alternative<Box>(m2.shape));
+  EXPECT_DOUBLE_EQ(std::get<Box>(m2.shape).size.y(), 0.3);
+  EXPECT_EQ(m2.mode, MovingObstacle::Mode::BackAndForth);
+  EXPECT_DOUBLE_EQ(m2.speed, MovingObstacle{}.speed);
+  EXPECT_DOUBLE_EQ(m2.start_time, 0.0);
+
+  EXPECT_EQ(s.sensor.rays, 8);
+  EXPECT_NEAR(s.sensor.fov, kPi, 1e-12);  // 180 deg
+  EXPECT_TRUE(s.sensor.bearings.empty());
+  EXPECT_DOUBLE_EQ(s.sensor.max_range, 1.2);
+  EXPECT_DOUBLE_EQ(s.sensor.noise_std, 0.01);
+  EXPECT_DOUBLE_EQ(s.sensor.dropout, 0.05);
+
+  const control::ControllerParams& p = s.controller;
+  EXPECT_EQ(p.kind, control::ControllerKind::PotentialField);
+  EXPECT_DOUBLE_EQ(p.k_rep, 0.07);
+  EXPECT_DOUBLE_EQ(p.dtg.k_att, 1.5);
+  EXPECT_DOUBLE_EQ(p.goal_tolerance, 0.08);
+  EXPECT_DOUBLE_EQ(p.dtg.d_r, 0.1);
+  EXPECT_DOUBLE_EQ(p.dtg.d_phi, 0.2);
+  EXPECT_DOUBLE_EQ(p.oa.d_r, 2.5);
+  EXPECT_DOUBLE_EQ(p.oa.d_phi, 3.5);
+  EXPECT_EQ(p.oa.weight, control::WeightShape::Linear);
+  EXPECT_DOUBLE_EQ(p.oa.side_hysteresis, 0.3);
+  EXPECT_DOUBLE_EQ(p.oa.d_safe, 0.5);
+  EXPECT_DOUBLE_EQ(p.oa.stop_margin, 0.04);
+  EXPECT_NEAR(p.oa.gamma_max, kPi / 4.0, 1e-12);  // 45 deg
+  EXPECT_DOUBLE_EQ(p.velocity.v_max, 0.25);
+  EXPECT_DOUBLE_EQ(p.velocity.accel, 0.4);
+  EXPECT_DOUBLE_EQ(p.velocity.obstacle_min_scale, 0.5);
+  EXPECT_DOUBLE_EQ(p.motion.d_r, 7.0);
+  EXPECT_DOUBLE_EQ(p.motion.d_phi, 3.0);
+  EXPECT_DOUBLE_EQ(p.motion.lookahead, 0.25);
+  EXPECT_DOUBLE_EQ(p.motion.max_ref_error, 0.12);
+
+  ASSERT_EQ(s.robots.size(), 2u);
+  const RobotSpec& r0 = s.robots[0];
+  EXPECT_EQ(r0.name, "first");
+  EXPECT_DOUBLE_EQ(r0.start.x, 0.0);
+  EXPECT_DOUBLE_EQ(r0.start.y, 0.0);
+  EXPECT_NEAR(r0.start.yaw, kPi / 2.0, 1e-12);  // 90 deg
+  EXPECT_DOUBLE_EQ(r0.goal.x(), 4.5);
+  EXPECT_DOUBLE_EQ(r0.goal.y(), 1.0);
+  EXPECT_DOUBLE_EQ(r0.config.axle_length, 0.25);
+  EXPECT_DOUBLE_EQ(r0.config.wheel_radius, 0.04);
+  EXPECT_DOUBLE_EQ(r0.config.body_radius, 0.12);
+  EXPECT_DOUBLE_EQ(r0.config.max_wheel_speed, 0.5);
+  EXPECT_DOUBLE_EQ(r0.config.max_wheel_accel, 3.0);
+  EXPECT_DOUBLE_EQ(r0.noise.wheel_speed_std, 0.02);
+  EXPECT_DOUBLE_EQ(r0.noise.pose_std, 0.005);
+  EXPECT_EQ(r0.start_key, "robots[0].start");
+  EXPECT_EQ(r0.goal_key, "robots[0].goal");
+
+  const RobotSpec& r1 = s.robots[1];
+  EXPECT_EQ(r1.name, "robot1");                  // default name: "robot" + index
+  EXPECT_NEAR(r1.start.yaw, -kPi / 2.0, 1e-12);  // 270 deg wraps to -90 deg
+  EXPECT_DOUBLE_EQ(r1.config.body_radius, 0.11);  // its own override
+  EXPECT_DOUBLE_EQ(r1.config.axle_length, 0.25);  // the rest from the top-level robot map
+  EXPECT_DOUBLE_EQ(r1.config.max_wheel_speed, 0.5);
+  EXPECT_DOUBLE_EQ(r1.noise.wheel_speed_std, 0.0);  // no noise unless asked for
+  EXPECT_DOUBLE_EQ(r1.noise.pose_std, 0.0);
+  EXPECT_EQ(r1.start_key, "robots[1].start");
+  EXPECT_EQ(r1.goal_key, "robots[1].goal");
+}
+
+TEST(Scenario, DefaultsWhenKeysAreAbsent) {
+  TempDir tmp;
+  const fs::path file = tmp.write("minimal.yaml",
+                                  "robots:\n"
+                                  "  - start: {x: 1, y: 1}\n"
+                                  "    goal: {x: 4, y: 4}\n");
+  Scenario s;
+  ASSERT_NO_THROW(s = load_scenario(file));
+  const Scenario defaults;
+  EXPECT_EQ(s.name, "minimal");  // the file's stem
+  EXPECT_EQ(s.description, "");
+  EXPECT_DOUBLE_EQ(s.dt, defaults.dt);
+  EXPECT_DOUBLE_EQ(s.duration, defaults.duration);
+  EXPECT_EQ(s.seed, 1u);
+  EXPECT_DOUBLE_EQ(s.world.arena.xmin, Arena{}.xmin);
+  EXPECT_DOUBLE_EQ(s.world.arena.xmax, Arena{}.xmax);
+  EXPECT_TRUE(s.world.arena.walls);
+  EXPECT_TRUE(s.world.obstacles.empty());
+  EXPECT_TRUE(s.world.moving.empty());
+  EXPECT_TRUE(s.world.grids.empty());
+  EXPECT_EQ(s.controller.kind, control::ControllerKind::Smc);
+  EXPECT_DOUBLE_EQ(s.controller.velocity.v_max, control::ControllerParams{}.velocity.v_max);
+  EXPECT_EQ(s.sensor.rays, RangeSensorParams{}.rays);
+  EXPECT_DOUBLE_EQ(s.sensor.max_range, RangeSensorParams{}.max_range);
+  ASSERT_EQ(s.robots.size(), 1u);
+  EXPECT_EQ(s.robots[0].name, "robot0");
+  EXPECT_DOUBLE_EQ(s.robots[0].start.yaw, 0.0);
+  EXPECT_DOUBLE_EQ(s.robots[0].config.body_radius, control::RobotConfig{}.body_radius);
+}
+
+TEST(Scenario, SensorBearingsInDegrees) {
+  TempDir tmp;
+  const fs::path file = tmp.write("bearings.yaml", std::string(kArena) +
+                                                       "sensor: {bearings_deg: [-90, 0, 45, 90], max_range: 2}\n" +
+                                                       kOneRobot);
+  const Scenario s = load_scenario(file);
+  ASSERT_EQ(s.sensor.bearings.size(), 4u);
+  EXPECT_NEAR(s.sensor.bearings[0], -kPi / 2.0, 1e-12);
+  EXPECT_NEAR(s.sensor.bearings[1], 0.0, 1e-12);
+  EXPECT_NEAR(s.sensor.bearings[2], kPi / 4.0, 1e-12);
+  EXPECT_NEAR(s.sensor.bearings[3], kPi / 2.0, 1e-12);
+  EXPECT_DOUBLE_EQ(s.sensor.max_range, 2.0);
+}
+
+TEST(Scenario, RosMapRelativeToTheScenarioFile) {
+  TempDir tmp;
+  // A 20 x 10 free map (254 = free) with one occupied pixel (0) at the image's top-left.
+  {
+    std::ofstream pgm(tmp.path() / "room.pgm", std::ios::binary);
+    pgm << "P5\n20 10\n255\n";
+    std::string px(200, static_cast<char>(254));
+    px[0] = 0;
+    pgm.write(px.data(), static_cast<std::streamsize>(px.size()));
+  }
+  tmp.write("room.yaml", "image: room.pgm\nresolution: 0.1\norigin: [1.0, 0.5, 0.0]\nnegate: 0\n"
+                         "occupied_thresh: 0.65\nfree_thresh: 0.196\n");
+  const fs::path file = tmp.write("with_map.yaml", std::string(kArena) + "maps: [room.yaml]\n" + kOneRobot);
+  Scenario s;
+  ASSERT_NO_THROW(s = load_scenario(file));
+  ASSERT_EQ(s.world.grids.size(), 1u);
+  const control::OccupancyGrid& g = s.world.grids[0];
+  EXPECT_EQ(g.width, 20);
+  EXPECT_EQ(g.height, 10);
+  EXPECT_DOUBLE_EQ(g.resolution, 0.1);
+  EXPECT_DOUBLE_EQ(g.origin_x, 1.0);
+  EXPECT_DOUBLE_EQ(g.origin_y, 0.5);
+  EXPECT_TRUE(g.occupied(0, 9));  // the image's top row is the grid's highest row
+  EXPECT_FALSE(g.occupied(1, 9));
+}
+
+TEST(Scenario, ValidateScenarioNamesCommandLineArguments) {
+  TempDir tmp;
+  const fs::path file = tmp.write("ok.yaml", std::string(kArena) + kOneRobot);
+  Scenario s = load_scenario(file);
+  ASSERT_NO_THROW(validate_scenario(s));
+  s.robots[0].goal = {9.0, 1.0};
+  s.robots[0].goal_key = "--goal";
+  try {
+    validate_scenario(s);
+    ADD_FAILURE() << "a goal outside the arena validated";
+  } catch (const ConfigError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("--goal"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("outside the arena"), std::string::npos) << msg;
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Bad input: ConfigError naming the file, the key and the problem.
+
+TEST(ScenarioErrors, UnknownKeyAtTopLevel) {
+  TempDir tmp;
+  const fs::path f = tmp.write("s.yaml", std::string(kArena) + "colour: red\n" + kOneRobot);
+  expect_config_error(f, {"'colour'", "unknown key"});
+}
+
+TEST(ScenarioErrors, UnknownNestedKey) {
+  TempDir tmp;
+  const fs::path f = tmp.write("s.yaml", std::string(kArena) +
+                                             "robots:\n"
+                                             "  - start: {x: 0.5, y: 1.5, z: 0.1}\n"
+                                             "    goal: {x: 3.5, y: 1.5}\n");
+  expect_config_error(f, {"'robots[0].start.z'", "unknown key"});
+}
+
+TEST(ScenarioErrors, UnknownKeyInEveryMap) {
+  TempDir tmp;
+  struct Case {
+    std::string yaml, key;
+  };
+  const std::vector<Case> cases = {
+      {"arena: {xmin: 0, ymin: 0, xmax: 4, ymax: 3, zmax: 1}\n" + std::string(kOneRobot), "'arena.zmax'"},
+      {std::string(kArena) + "obstacles: [{type: circle, x: 2, y: 2.5, radius: 0.1, colour: red}]\n" + kOneRobot,
+       "'obstacles[0].colour'"},
+      // A moving obstacle is placed by its path: x is not one of its keys.
+      {std::string(kArena) + "moving_obstacles: [{type: circle, x: 1, path: [[2, 0.5], [2, 2.5]]}]\n" + kOneRobot,
+       "'moving_obstacles[0].x'"},
+      {std::string(kArena) + "sensor: {rays: 8, range: 1}\n" + kOneRobot, "'sensor.range'"},
+      {std::string(kArena) + "controller: {type: smc, vmax: 0.2}\n" + kOneRobot, "'controller.vmax'"},
+      {std::string(kArena) + "robot: {radius: 0.1}\n" + kOneRobot, "'robot.radius'"},
+      {std::string(kArena) + kOneRobot + "    speed: 1\n", "'robots[0].speed'"},
+      {std::string(kArena) + kOneRobot + "    noise: {slip: 0.1}\n", "'robots[0].noise.slip'"},
+      {std::string(kArena) + kOneRobot + "    robot: {wheels: 2}\n", "'robots[0].robot.wheels'"},
+      {std::string(kArena) +
+           "robots:\n  - start: {x: 0.5, y: 1.5}\n    goal: {x: 3.5, y: 1.5, yaw_deg: 0}\n",
+       "'robots[0].goal.yaw_deg'"},
+  };
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    SCOPED_TRACE(cases[i].key);
+    std::string name = std::to_string(i);
+    name += ".yaml";
+    const fs::path f = tmp.write(name, cases[i].yaml);
+    expect_config_error(f, {cases[i].key, "unknown key"});
+  }
+}
+
+TEST(ScenarioErrors, StringForANumber) {
+  TempDir tmp;
+  const fs::path f1 = tmp.write("s1.yaml", std::string(kArena) + "dt: fast\n" + kOneRobot);
+  expect_config_error(f1, {"'dt'", "must be a number", "fast"});
+  const fs::path f2 = tmp.write("s2.yaml", std::string(kArena) +
+                                               "robots:\n"
+                                               "  - start: {x: a, y: 1.5}\n"
+                                               "    goal: {x: 3.5, y: 1.5}\n");
+  expect_config_error(f2, {"'robots[0].start.x'", "must be a number", "'a'"});
+  // A list where a number belongs.
+  const fs::path f3 = tmp.write("s3.yaml", std::string(kArena) + "duration: [1, 2]\n" + kOneRobot);
+  expect_config_error(f3, {"'duration'", "must be a number"});
+}
+
+TEST(ScenarioErrors, NegativeSize) {
+  TempDir tmp;
+  const fs::path f = tmp.write("s.yaml", std::string(kArena) +
+                                             "obstacles:\n"
+                                             "  - {type: circle, x: 2, y: 2.5, radius: -1}\n" +
+                                             kOneRobot);
+  expect_config_error(f, {"'obstacles[0].radius'", "must be positive"});
+  const fs::path f2 = tmp.write("s2.yaml", std::string(kArena) +
+                                               "obstacles:\n"
+                                               "  - {type: box, x: 2, y: 2.5, width: 0.2, height: 0}\n" +
+                                               kOneRobot);
+  expect_config_error(f2, {"'obstacles[0].height'", "must be positive"});
+  const fs::path f3 = tmp.write("s3.yaml", std::string(kArena) + "robot: {body_radius: -0.1}\n" + kOneRobot);
+  expect_config_error(f3, {"'robot.body_radius'", "must be positive"});
+}
+
+TEST(ScenarioErrors, NotANumber) {
+  TempDir tmp;
+  const fs::path f = tmp.write("s.yaml", std::string(kArena) +
+                                             "obstacles:\n"
+                                             "  - {type: circle, x: 2, y: 2.5, radius: .nan}\n" +
+                                             kOneRobot);
+  expect_config_error(f, {"'obstacles[0].radius'", "finite", ".nan"});
+  const fs::path f2 = tmp.write("s2.yaml", std::string(kArena) +
+                                               "robots:\n"
+                                               "  - start: {x: 0.5, y: 1.5}\n"
+                                               "    goal: {x: .nan, y: 1.5}\n");
+  expect_config_error(f2, {"'robots[0].goal.x'", "finite"});
+  const fs::path f3 = tmp.write("s3.yaml", std::string(kArena) + "dt: .inf\n" + kOneRobot);
+  expect_config_error(f3, {"'dt'", "finite"});
+}
+
+TEST(ScenarioErrors, StartInsideAnObstacle) {
+  TempDir tmp;
+  const fs::path f = tmp.write("s.yaml", std::string(kArena) +
+                                             "obstacles:\n"
+                                             "  - {type: box, x: 0.5, y: 1.5, width: 0.4, height: 0.4}\n" +
+                                             kOneRobot);
+  expect_config_error(f, {"'robots[0].start'", "overlaps an obstacle"});
+  // Free centre, but the body (radius 0.1 m) reaches into a circle 0.05 m away.
+  const fs::path f2 = tmp.write("s2.yaml", std::string(kArena) +
+                                               "obstacles:\n"
+                                               "  - {type: circle, x: 0.8, y: 1.5, radius: 0.25}\n" +
+                                               kOneRobot);
+  expect_config_error(f2, {"'robots[0].start'", "overlaps"});
+}
+
+TEST(ScenarioErrors, GoalOutsideTheArena) {
+  TempDir tmp;
+  const fs::path f = tmp.write("s.yaml", std::string(kArena) +
+                                             "robots:\n"
+                                             "  - start: {x: 0.5, y: 1.5}\n"
+                                             "    goal: {x: 4.5, y: 1.5}\n");
+  expect_config_error(f, {"'robots[0].goal'", "outside the arena"});
+}
+
+TEST(ScenarioErrors, GoalInsideAnObstacle) {
+  TempDir tmp;
+  const fs::path f = tmp.write("s.yaml", std::string(kArena) +
+                                             "obstacles:\n"
+                                             "  - {type: circle, x: 3.5, y: 1.5, radius: 0.2}\n" +
+                                             kOneRobot);
+  expect_config_error(f, {"'robots[0].goal'", "inside an obstacle"});
+}
+
+TEST(ScenarioErrors, StartOutsideTheArena) {
+  TempDir tmp;
+  const fs::path f = tmp.write("s.yaml", std::string(kArena) +
+                                             "robots:\n"
+                                             "  - start: {x: -0.5, y: 1.5}\n"
+                                             "    goal: {x: 3.5, y: 1.5}\n");
+  expect_config_error(f, {"'robots[0].start'", "outside the arena"});
+}
+
+TEST(ScenarioErrors, TwoRobotsOnTheSameStart) {
+  TempDir tmp;
+  const fs::path f = tmp.write("s.yaml", std::string(kArena) +
+                                             "robots:\n"
+                                             "  - {name: a, start: {x: 1, y: 1.5}, goal: {x: 3.5, y: 1.5}}\n"
+                                             "  - {name: b, start: {x: 1.1, y: 1.5}, goal: {x: 3.5, y: 2.5}}\n");
+  expect_config_error(f, {"'robots[1].start'", "overlaps the start of a"});
+}
+
+TEST(ScenarioErrors, MissingMapImage) {
+  TempDir tmp;
+  const fs::path map_yaml = tmp.write("room.yaml", "image: missing.pgm\nresolution: 0.1\norigin: [0, 0, 0]\n");
+  const fs::path f = tmp.write("s.yaml", std::string(kArena) + "maps: [room.yaml]\n" + kOneRobot);
+  try {
+    (void)load_scenario(f);
+    ADD_FAILURE() << "a map whose image is missing loaded";
+  } catch (const ConfigError& e) {
+    const std::string msg = e.what();
+    // The file in error is the map's YAML, its key is 'image'.
+    EXPECT_NE(msg.find(map_yaml.filename().string()), std::string::npos) << msg;
+    EXPECT_NE(msg.find("'image'"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("missing.pgm"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("cannot read"), std::string::npos) << msg;
+    EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << "expected ConfigError, got: " << e.what();
+  }
+}
+
+TEST(ScenarioErrors, MissingMapYaml) {
+  TempDir tmp;
+  const fs::path f = tmp.write("s.yaml", std::string(kArena) + "maps: [nowhere.yaml]\n" + kOneRobot);
+  expect_config_error(f, {"'maps[0]'", "nowhere.yaml", "does not exist"});
+}
+
+TEST(ScenarioErrors, BadMapKey) {
+  TempDir tmp;
+  tmp.write("room.yaml", "image: room.pgm\nresolution: -0.1\norigin: [0, 0, 0]\n");
+  const fs::path f = tmp.write("s.yaml", std::string(kArena) + "maps: [room.yaml]\n" + kOneRobot);
+  EXPECT_THROW((void)load_scenario(f), ConfigError);
+}
+
+TEST(ScenarioErrors, UnknownControllerType) {
+  TempDir tmp;
+  const fs::path f = tmp.write("s.yaml", std::string(kArena) + "controller: {type: pid}\n" + kOneRobot);
+  expect_config_error(f, {"'controller.type'", "pid", "smc"});
+}
+
+TEST(ScenarioErrors, BadEnumerations) {
+  TempDir tmp;
+  const fs::path f1 = tmp.write("s1.yaml", std::string(kArena) +
+                                               "obstacles: [{type: triangle, x: 2, y: 2.5}]\n" + kOneRobot);
+  expect_config_error(f1, {"'obstacles[0].type'", "triangle"});
+  const fs::path f2 = tmp.write("s2.yaml", std::string(kArena) +
+                                               "moving_obstacles: [{type: circle, path: [[2, 0.5], [2, 2.5]], "
+                                               "mode: zigzag}]\n" +
+                                               kOneRobot);
+  expect_config_error(f2, {"'moving_obstacles[0].mode'", "zigzag"});
+  const fs::path f3 = tmp.write("s3.yaml", std::string(kArena) +
+                                               "moving_obstacles: [{type: polygon, points: [[0, 0], [1, 0], [0, 1]], "
+                                               "path: [[2, 0.5], [2, 2.5]]}]\n" +
+                                               kOneRobot);
+  expect_config_error(f3, {"'moving_obstacles[0].type'", "circle or a box"});
+  const fs::path f4 = tmp.write("s4.yaml", std::string(kArena) + "controller: {weight: square}\n" + kOneRobot);
+  expect_config_error(f4, {"'controller.weight'", "square"});
+  const fs::path f5 = tmp.write("s5.yaml", "arena: {xmin: 0, ymin: 0, xmax: 4, ymax: 3, walls: maybe}\n" +
+                                               std::string(kOneRobot));
+  expect_config_error(f5, {"'arena.walls'", "true or false"});
+}
+
+TEST(ScenarioErrors, OutOfRange) {
+  TempDir tmp;
+  const fs::path f1 = tmp.write("s1.yaml", "arena: {xmin: 4, ymin: 0, xmax: 0, ymax: 3}\n" + std::string(kOneRobot));
+  expect_config_error(f1, {"'arena.xmax'", "greater"});
+  const fs::path f2 = tmp.write("s2.yaml", std::string(kArena) + "seed: 1.5\n" + kOneRobot);
+  expect_config_error(f2, {"'seed'", "integer"});
+  const fs::path f3 = tmp.write("s3.yaml", std::string(kArena) + "dt: 1\n" + kOneRobot);
+  expect_config_error(f3, {"'dt'", "at most"});
+  const fs::path f4 = tmp.write("s4.yaml", std::string(kArena) + "sensor: {dropout: 1.5}\n" + kOneRobot);
+  expect_config_error(f4, {"sensor.dropout", "[0, 1]"});
+  const fs::path f5 = tmp.write("s5.yaml", std::string(kArena) + "sensor: {rays: 0}\n" + kOneRobot);
+  expect_config_error(f5, {"sensor.rays", "at least 1"});
+  // v_max above what the wheels can do.
+  const fs::path f6 = tmp.write("s6.yaml", std::string(kArena) + "controller: {v_max: 0.5}\n" +
+                                               "robot: {max_wheel_speed: 0.4}\n" + kOneRobot);
+  expect_config_error(f6, {"controller.v_max", "max_wheel_speed"});
+  const fs::path f7 = tmp.write("s7.yaml", std::string(kArena) +
+                                               "moving_obstacles: [{type: circle, path: [[2, 0.5]]}]\n" + kOneRobot);
+  expect_config_error(f7, {"'moving_obstacles[0].path'", "at least 2"});
+  const fs::path f8 = tmp.write("s8.yaml", std::string(kArena) +
+                                               "obstacles: [{type: polygon, points: [[0, 0], [1, 0]]}]\n" + kOneRobot);
+  expect_config_error(f8, {"'obstacles[0].points'", "at least 3"});
+  const fs::path f9 = tmp.write("s9.yaml", std::string(kArena) +
+                                               "obstacles: [{type: polygon, points: [[2, 2], [3, 2], [2.5]]}]\n" +
+                                               kOneRobot);
+  expect_config_error(f9, {"'obstacles[0].points[2]'", "[x, y]"});
+}
+
+TEST(ScenarioErrors, InvalidYamlSyntax) {
+  TempDir tmp;
+  const fs::path f = tmp.write("s.yaml", "dt: 0.02\nrobots: [\n  - {start: {x: 1\n");
+  expect_config_error(f, {"not valid YAML", "line"});
+}
+
+TEST(ScenarioErrors, NotAMap) {
+  TempDir tmp;
+  const fs::path f = tmp.write("s.yaml", "- 1\n- 2\n");
+  expect_config_error(f, {"map"});
+}
+
+TEST(ScenarioErrors, MissingFile) {
+  TempDir tmp;
+  const fs::path f = tmp.path() / "does_not_exist.yaml";
+  expect_config_error(f, {"no such file"});
+  // A folder is not a scenario file either.
+  expect_config_error(tmp.path(), {"cannot read"});
+}
+
+TEST(ScenarioErrors, RobotsEmptyOrMissing) {
+  TempDir tmp;
+  const fs::path f1 = tmp.write("s1.yaml", std::string(kArena) + "robots: []\n");
+  expect_config_error(f1, {"'robots'", "non-empty"});
+  const fs::path f2 = tmp.write("s2.yaml", std::string(kArena));
+  expect_config_error(f2, {"'robots'", "required"});
+  const fs::path f3 = tmp.write("s3.yaml", std::string(kArena) + "robots: {name: a}\n");
+  expect_config_error(f3, {"'robots'", "list"});
+  const fs::path f4 = tmp.write("s4.yaml", std::string(kArena) + "robots:\n  - goal: {x: 3.5, y: 1.5}\n");
+  expect_config_error(f4, {"'robots[0].start'", "required"});
+}
+
+}  // namespace
+}  // namespace smbc::sim
