@@ -18,6 +18,11 @@ endif()
 
 add_library(smbc_warnings INTERFACE)
 target_compile_options(smbc_warnings INTERFACE -Wall -Wextra -Wpedantic)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  # GCC 12 reports std::variant and std::string members as "maybe uninitialized" or "overlapping"
+  # after inlining (GCC bugs 105329, 107138): false positives that -Werror would turn into failures.
+  target_compile_options(smbc_warnings INTERFACE -Wno-maybe-uninitialized -Wno-restrict)
+endif()
 if(SMBC_WERROR)
   target_compile_options(smbc_warnings INTERFACE -Werror)
 endif()

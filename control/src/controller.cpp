@@ -1,6 +1,7 @@
 #include "smbc/control/controller.hpp"
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -81,6 +82,7 @@ namespace {
 ControllerParams effective(ControllerParams p) {
   if (p.kind == ControllerKind::PaperLiteral) {
     p.oa.distance_addition = false;
+    p.goal_mask = false;
     p.velocity.obstacle_min_scale = 1.0;
   }
   return p;
@@ -116,12 +118,15 @@ ControlOutput Controller::step(const ControlInput& in) {
   }
   if (!t_start_) t_start_ = in.t;
 
+  const double goal_distance = (in.goal - in.pose.position()).norm();
+  const double ignore_beyond = params_.goal_mask && params_.kind != ControllerKind::PotentialField
+                                   ? goal_distance + robot_.body_radius + params_.oa.stop_margin
+                                   : std::numeric_limits<double>::infinity();
   const Perception per{in.t, in.dt, in.pose, in.goal, robot_,
-                       obstacle_force(in.ranges, in.pose.yaw, params_.k_rep)};
+                       obstacle_force(in.ranges, in.pose.yaw, params_.k_rep, ignore_beyond)};
   out.trace.f_obs = per.obstacles.force.norm();
   out.trace.min_range = per.obstacles.min_range;
 
-  const double goal_distance = (in.goal - in.pose.position()).norm();
   if (goal_distance < params_.goal_tolerance) reached_ = true;
   out.trace.goal_reached = reached_;
   out.trace.phi_ref = in.pose.yaw;

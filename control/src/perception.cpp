@@ -7,11 +7,11 @@
 namespace smbc::control {
 
 ObstacleForce obstacle_force(std::span<const RangeReading> ranges, double heading, double k_rep,
-                             double min_distance) {
+                             double ignore_beyond, double min_distance) {
   ObstacleForce out;
   out.min_range = std::numeric_limits<double>::infinity();
   for (const RangeReading& r : ranges) {
-    if (!r.hit || !std::isfinite(r.range)) continue;
+    if (!r.hit || !std::isfinite(r.range) || r.range > ignore_beyond) continue;
     const double d = std::max(r.range, min_distance);
     const double a = heading + r.bearing;
     out.force -= k_rep / (d * d) * Vec2(std::cos(a), std::sin(a));

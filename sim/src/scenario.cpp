@@ -130,6 +130,7 @@ control::ControllerParams read_controller_params(MapReader& r, control::Controll
   p.k_rep = r.positive("k_rep", p.k_rep);
   p.dtg.k_att = r.positive("k_att", p.dtg.k_att);
   p.goal_tolerance = r.positive("goal_tolerance", p.goal_tolerance);
+  p.goal_mask = r.boolean("goal_mask", p.goal_mask);
   p.dtg.d_r = r.non_negative("dtg_d_r", p.dtg.d_r);
   p.dtg.d_phi = r.non_negative("dtg_d_phi", p.dtg.d_phi);
   p.oa.d_r = r.non_negative("oa_d_r", p.oa.d_r);

@@ -37,6 +37,10 @@ struct ControllerParams {
   // and 0.1 and neither collides nor arrives from 0.2 to 4 on the paper's scenarios (README).
   double k_rep = 0.2;
   double goal_tolerance = 0.05; // m, the goal is reached within this distance
+  // Not in the paper (off in paper-literal): obstacles further than the goal plus the body radius
+  // and stop margin are not in the way. Without it, eq. 22 gives A = 1 to a wall behind a goal
+  // that the robot drives straight at, and OA turns it away from a goal 0.5 m before a wall.
+  bool goal_mask = true;
   DriveToGoalParams dtg;
   ObstacleAvoidanceParams oa;
   VelocityProfileParams velocity;

@@ -5,6 +5,7 @@
 // are k_rep and k_att.
 #pragma once
 
+#include <limits>
 #include <span>
 
 #include "smbc/control/types.hpp"
@@ -17,8 +18,10 @@ struct ObstacleForce {
   int hits = 0;               // rays that saw something
 };
 
-// Eq. 9. Ranges below min_distance count as min_distance so that a touching ray stays finite.
+// Eq. 9. Ranges below min_distance count as min_distance so that a touching ray stays finite;
+// hits further than ignore_beyond are left out (see ControllerParams::goal_mask).
 ObstacleForce obstacle_force(std::span<const RangeReading> ranges, double heading, double k_rep,
+                             double ignore_beyond = std::numeric_limits<double>::infinity(),
                              double min_distance = 1e-3);
 
 // Eq. 10.

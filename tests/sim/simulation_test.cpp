@@ -1,0 +1,97 @@
+#include "smbc/sim/simulation.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace smbc::sim;
+
+namespace {
+
+Scenario base() {
+  Scenario s;
+  s.world.arena = {0, 0, 4, 4, true};
+  s.duration = 40;
+  RobotSpec r;
+  r.start = {0.5, 2.0, 0.0};
+  r.goal = {3.5, 2.0};
+  s.robots.push_back(r);
+  return s;
+}
+
+}  // namespace
+
+TEST(Simulation, FreeRunArrivesAlongTheStraightLine) {
+  const SimResult r = Simulation(base()).run();
+  ASSERT_EQ(r.robots.size(), 1u);
+  EXPECT_TRUE(r.all_reached());
+  EXPECT_FALSE(r.any_collision());
+  // 3 m in a straight line, minus the 0.05 m goal tolerance; a little more for the start ramp's wobble.
+  EXPECT_NEAR(r.robots[0].path_length_m, 2.95, 0.05);
+  // At v_max 0.3 m/s: at least 2.95 / 0.3 = 9.8 s.
+  EXPECT_GT(r.robots[0].time_s, 9.8);
+  EXPECT_LT(r.robots[0].time_s, 14.0);
+}
+
+TEST(Simulation, WallAheadWithoutAvoidanceIsACollision) {
+  // A wall across the way, and a sensor that sees nothing (range 1 mm): the robot must hit it,
+  // and the run must say so and stop the robot.
+  Scenario s = base();
+  s.world.obstacles.push_back(Box{{2.0, 2.0}, {0.1, 3.0}, 0.0});
+  s.sensor.max_range = 1e-3;
+  Simulation sim(s);
+  const SimResult r = sim.run();
+  EXPECT_TRUE(r.any_collision());
+  EXPECT_FALSE(r.all_reached());
+  EXPECT_LT(r.robots[0].min_clearance_m, 0.0);
+  EXPECT_LT(sim.robots()[0].pose().x, 2.0);
+  EXPECT_LT(r.end_time, s.duration);  // the run ends when no robot is left moving
+}
+
+TEST(Simulation, RobotsAreObstaclesToEachOther) {
+  // Two robots swap places along one line: each must see the other and pass it.
+  Scenario s = base();
+  RobotSpec b = s.robots[0];
+  b.start = {3.5, 2.0, M_PI};
+  b.goal = {0.5, 2.0};
+  s.robots.push_back(b);
+  double closest = 1e9;
+  Simulation sim(s);
+  const SimResult r = sim.run([&](const TickRecord& rec) { closest = std::min(closest, rec.clearance); });
+  EXPECT_TRUE(r.all_reached());
+  EXPECT_FALSE(r.any_collision());
+  EXPECT_GT(closest, 0.0);
+  EXPECT_LT(closest, 0.5);  // they did meet
+}
+
+TEST(Simulation, SameSeedSameRunOtherSeedOtherRun) {
+  Scenario s = base();
+  s.sensor.noise_std = 0.02;
+  s.robots[0].noise.wheel_speed_std = 0.05;
+  s.world.obstacles.push_back(Circle{{2.0, 2.05}, 0.2});
+  auto final_pose = [&](std::uint64_t seed) {
+    Scenario c = s;
+    c.seed = seed;
+    Simulation sim(c);
+    sim.run();
+    return sim.robots()[0].pose();
+  };
+  const auto a = final_pose(3), b = final_pose(3), c = final_pose(4);
+  EXPECT_EQ(a.x, b.x);
+  EXPECT_EQ(a.y, b.y);
+  EXPECT_NE(a.x, c.x);
+}
+
+TEST(Simulation, MovingObstacleIsSensedWhereItIsNow) {
+  // A disc that crosses the robot's path; the robot must log a finite range to it at some tick.
+  Scenario s = base();
+  MovingObstacle m;
+  m.shape = Circle{{0, 0}, 0.15};
+  m.path = {{2.0, 3.8}, {2.0, 0.2}};
+  m.speed = 0.2;
+  s.world.moving.push_back(m);
+  bool saw = false;
+  const SimResult r = Simulation(s).run([&](const TickRecord& rec) { saw |= std::isfinite(rec.trace.min_range); });
+  EXPECT_TRUE(saw);
+  EXPECT_FALSE(r.any_collision());
+}
