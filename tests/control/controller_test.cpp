@@ -92,3 +92,22 @@ TEST(Controller, ValidateNamesTheParameter) {
     EXPECT_NE(std::string(e.what()).find("controller.v_max"), std::string::npos);
   }
 }
+
+TEST(Controller, GoalMaskIgnoresObstaclesBeyondTheGoal) {
+  // Heading +x at a goal 0.3 m ahead, a wall 0.6 m ahead (past the goal): with the mask (smc) OA
+  // claims nothing and the robot keeps its heading; paper-literal gives the wall A = 1 (eq. 22).
+  const std::vector<RangeReading> wall{{0.0, 0.6, true}, {0.2, 0.61, true}, {-0.2, 0.61, true}};
+  ControlInput in{0.0, 0.02, {0.0, 0.0, 0.0}, true, {0.3, 0.0}, wall};
+  ControllerParams smc;
+  const ControlOutput masked = Controller(smc, {}).step(in);
+  EXPECT_EQ(masked.trace.a, 0.0);
+  EXPECT_NEAR(masked.trace.phi_ref, 0.0, 1e-12);
+  ControllerParams lit;
+  lit.kind = ControllerKind::PaperLiteral;
+  const ControlOutput unmasked = Controller(lit, {}).step(in);
+  EXPECT_NEAR(unmasked.trace.a, 1.0, 0.05);
+  // The same wall 0.2 m ahead of a goal 0.6 m away is in the way for both.
+  const std::vector<RangeReading> near{{0.0, 0.3, true}};
+  ControlInput in2{0.0, 0.02, {0.0, 0.0, 0.0}, true, {0.6, 0.0}, near};
+  EXPECT_GT(Controller(smc, {}).step(in2).trace.a, 0.9);
+}
