@@ -541,8 +541,13 @@ TEST_P(PaperScenario, SmcReachesTheGoalWithoutCollision) {
 }
 
 INSTANTIATE_TEST_SUITE_P(SimCommand, PaperScenario,
-                         ::testing::Values("stationary", "doors", "cluster", "passage", "moving", "spiral", "trap"),
-                         [](const ::testing::TestParamInfo<const char*>& info) { return std::string(info.param); });
+                         ::testing::Values("stationary", "doors", "cluster", "passage", "moving", "spiral", "trap",
+                                           "crossing", "rooms-map"),
+                         [](const ::testing::TestParamInfo<const char*>& info) {
+                           std::string name = info.param;
+                           std::replace(name.begin(), name.end(), '-', '_');
+                           return name;
+                         });
 
 TEST(SimCommand, PotentialFieldStallsInTheTrap) {
   TempDir tmp;
