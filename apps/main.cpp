@@ -5,12 +5,14 @@
 
 #include "errors.hpp"
 #include "sim_command.hpp"
+#include "synth_command.hpp"
 #include "smbc/sim/yaml_reader.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"smbc: sliding-mode behaviour control for differential-drive robots"};
   app.require_subcommand(1);
   smbc::apps::add_sim_command(app);
+  smbc::apps::add_synth_commands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {

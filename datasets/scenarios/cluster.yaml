@@ -7,9 +7,9 @@ duration: 90
 seed: 1
 arena: {xmin: 0, ymin: 0, xmax: 6, ymax: 4}
 obstacles:
-  - {type: box, x: 3.0, y: 2.0, width: 0.3, height: 1.2}
-  - {type: box, x: 2.6, y: 2.75, width: 0.9, height: 0.25, yaw_deg: -25}
-  - {type: box, x: 2.6, y: 1.25, width: 0.9, height: 0.25, yaw_deg: 25}
+  - {type: box, x: 3.0, y: 2.0, size_x: 0.3, size_y: 1.2}
+  - {type: box, x: 2.6, y: 2.75, size_x: 0.9, size_y: 0.25, yaw_deg: -25}
+  - {type: box, x: 2.6, y: 1.25, size_x: 0.9, size_y: 0.25, yaw_deg: 25}
   - {type: circle, x: 3.6, y: 2.8, radius: 0.2}
   - {type: circle, x: 3.7, y: 1.3, radius: 0.2}
   - {type: circle, x: 1.5, y: 3.2, radius: 0.2}

@@ -8,14 +8,14 @@ seed: 1
 arena: {xmin: 0, ymin: 0, xmax: 6, ymax: 4}
 obstacles:
   # wall at x = 2 with a 0.7 m door at y = 2.6 .. 3.3
-  - {type: box, x: 2.0, y: 1.3, width: 0.1, height: 2.6}
-  - {type: box, x: 2.0, y: 3.65, width: 0.1, height: 0.7}
+  - {type: box, x: 2.0, y: 1.3, size_x: 0.1, size_y: 2.6}
+  - {type: box, x: 2.0, y: 3.65, size_x: 0.1, size_y: 0.7}
   # wall at x = 4 with a 0.7 m door at y = 0.7 .. 1.4
-  - {type: box, x: 4.0, y: 0.35, width: 0.1, height: 0.7}
-  - {type: box, x: 4.0, y: 2.7, width: 0.1, height: 2.6}
+  - {type: box, x: 4.0, y: 0.35, size_x: 0.1, size_y: 0.7}
+  - {type: box, x: 4.0, y: 2.7, size_x: 0.1, size_y: 2.6}
   - {type: circle, x: 1.0, y: 1.2, radius: 0.25}
   - {type: circle, x: 3.0, y: 2.0, radius: 0.25}
-  - {type: box, x: 5.0, y: 2.6, width: 0.4, height: 0.4, yaw_deg: 30}
+  - {type: box, x: 5.0, y: 2.6, size_x: 0.4, size_y: 0.4, yaw_deg: 30}
 robot: {axle_length: 0.2, wheel_radius: 0.03, body_radius: 0.1, max_wheel_speed: 0.4, max_wheel_accel: 2.0}
 sensor: {rays: 16, fov_deg: 360, max_range: 0.8}
 controller: {type: smc, v_max: 0.3}

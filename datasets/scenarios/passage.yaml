@@ -7,10 +7,10 @@ seed: 1
 arena: {xmin: 0, ymin: 0, xmax: 6, ymax: 4}
 obstacles:
   # walls that funnel into the passage between y = 1.7 and y = 2.3, x = 2 .. 4
-  - {type: box, x: 3.0, y: 1.55, width: 2.0, height: 0.3}
-  - {type: box, x: 3.0, y: 2.45, width: 2.0, height: 0.3}
-  - {type: box, x: 2.0, y: 0.7, width: 0.1, height: 1.4}
-  - {type: box, x: 2.0, y: 3.3, width: 0.1, height: 1.4}
+  - {type: box, x: 3.0, y: 1.55, size_x: 2.0, size_y: 0.3}
+  - {type: box, x: 3.0, y: 2.45, size_x: 2.0, size_y: 0.3}
+  - {type: box, x: 2.0, y: 0.7, size_x: 0.1, size_y: 1.4}
+  - {type: box, x: 2.0, y: 3.3, size_x: 0.1, size_y: 1.4}
 robot: {axle_length: 0.2, wheel_radius: 0.03, body_radius: 0.1, max_wheel_speed: 0.4, max_wheel_accel: 2.0}
 sensor: {rays: 16, fov_deg: 360, max_range: 0.8}
 controller: {type: smc, v_max: 0.3}

@@ -49,8 +49,29 @@ Shape read_shape(MapReader& r, bool placed) {
   if (type != "circle" && type != "box") r.fail("type", "must be circle, box or polygon, got '" + type + "'");
   const Vec2 c = placed ? Vec2(r.number("x"), r.number("y")) : Vec2::Zero();
   if (type == "circle") return Circle{c, r.positive("radius", 0.1)};
-  const double w = r.positive("width", 0.2), h = r.positive("height", 0.2);
+  const double w = r.positive("size_x", 0.2), h = r.positive("size_y", 0.2);  // "height" is the vertical extent
   return Box{c, Vec2(w, h), deg_to_rad(r.number("yaw_deg", 0.0))};
+}
+
+// Colours are written [r, g, b] (0..255) in files, as people write them; stored BGR.
+Bgr read_rgb(MapReader& r, const char* key, const Bgr& fallback) {
+  const YAML::Node n = r.optional_node(key);
+  if (!n) return fallback;
+  if (!n.IsSequence() || n.size() != 3) r.fail(key, "must be a colour [r, g, b] with values 0..255");
+  Bgr c{};
+  for (int i = 0; i < 3; ++i) {
+    const double v = as_number(n[i], r.file(), r.key_path(key) + "[" + std::to_string(i) + "]");
+    if (v < 0 || v > 255) r.fail(key, "colour values must be 0..255, got " + std::to_string(v));
+    c[2 - i] = v;
+  }
+  return c;
+}
+
+ObstacleLook read_look(MapReader& r) {
+  ObstacleLook l;
+  l.height = r.positive("height", l.height);
+  l.colour = read_rgb(r, "rgb", l.colour);
+  return l;
 }
 
 void read_world(MapReader& top, World& w, const std::filesystem::path& dir) {
@@ -71,6 +92,7 @@ void read_world(MapReader& top, World& w, const std::filesystem::path& dir) {
     for (std::size_t i = 0; i < obs.size(); ++i) {
       MapReader r(obs[i], index_key("obstacles", i), file);
       w.obstacles.push_back(read_shape(r, true));
+      w.obstacle_looks.push_back(read_look(r));
       r.done();
     }
   }
@@ -80,6 +102,7 @@ void read_world(MapReader& top, World& w, const std::filesystem::path& dir) {
       MapReader r(mov[i], index_key("moving_obstacles", i), file);
       MovingObstacle m;
       m.shape = read_shape(r, false);
+      w.moving_looks.push_back(read_look(r));
       m.path = read_points(r.node("path"), file, r.key_path("path"), 2);
       m.speed = r.positive("speed", m.speed);
       m.start_time = r.non_negative("start_time", 0.0);
@@ -196,6 +219,56 @@ Scenario load_scenario(const std::filesystem::path& path) {
     s.sensor.dropout = r.non_negative("dropout", s.sensor.dropout);
     r.done();
   }
+  if (YAML::Node cn = top.optional_node("camera")) {
+    MapReader r(cn, "camera", file);
+    if (r.has("file")) {
+      const std::filesystem::path p = path.parent_path() / r.string("file");
+      if (!std::filesystem::is_regular_file(p)) r.fail("file", "calibration file '" + p.string() + "' does not exist");
+      s.camera_file = p.string();
+    } else {
+      calibration::OverheadRig rig;
+      rig.height = r.positive("height", rig.height);
+      rig.tilt = deg_to_rad(r.non_negative("tilt_deg", 0.0));
+      rig.yaw = deg_to_rad(r.number("yaw_deg", 0.0));
+      rig.hfov = deg_to_rad(r.positive("hfov_deg", control::rad_to_deg(rig.hfov)));
+      rig.width = r.integer("width", rig.width);
+      rig.height_px = r.integer("height_px", rig.height_px);
+      rig.target = Vec2(0.5 * (s.world.arena.xmin + s.world.arena.xmax), 0.5 * (s.world.arena.ymin + s.world.arena.ymax));
+      if (YAML::Node t = r.optional_node("target")) rig.target = read_point(t, file, r.key_path("target"));
+      if (YAML::Node d = r.optional_node("distortion")) {
+        if (!d.IsSequence() || (d.size() != 5 && d.size() != 8))
+          r.fail("distortion", "must list 5 (plumb_bob) or 8 (rational) coefficients");
+        rig.distortion.clear();
+        for (std::size_t k = 0; k < d.size(); ++k)
+          rig.distortion.push_back(as_number(d[k], file, index_key(r.key_path("distortion"), k)));
+        rig.model = d.size() == 8 ? calibration::DistortionModel::Rational : calibration::DistortionModel::PlumbBob;
+      }
+      s.camera_rig = rig;
+    }
+    r.done();
+  }
+  if (YAML::Node rn = top.optional_node("render")) {
+    MapReader r(rn, "render", file);
+    RenderParams& p = s.render;
+    p.floor_colour = read_rgb(r, "floor_rgb", p.floor_colour);
+    p.grid_spacing = r.non_negative("grid_spacing", p.grid_spacing);
+    p.supersample = r.integer("supersample", p.supersample);
+    p.light_gradient = r.non_negative("light_gradient", p.light_gradient);
+    p.vignetting = r.non_negative("vignetting", p.vignetting);
+    p.noise_std = r.non_negative("noise_std", p.noise_std);
+    p.defocus_sigma = r.non_negative("defocus_sigma", p.defocus_sigma);
+    p.exposure = r.non_negative("exposure", p.exposure);
+    p.motion_samples = r.integer("motion_samples", p.motion_samples);
+    p.jpeg_quality = r.integer("jpeg_quality", p.jpeg_quality);
+    p.distractors = r.integer("distractors", p.distractors);
+    r.done();
+    try {
+      validate(p);
+    } catch (const std::invalid_argument& e) {
+      rethrow_keyed(file, e);
+    }
+  }
+  s.render.seed = s.seed;
   control::RobotConfig robot_defaults;
   if (YAML::Node rc = top.optional_node("robot")) {
     MapReader r(rc, "robot", file);
@@ -230,6 +303,27 @@ Scenario load_scenario(const std::filesystem::path& path) {
       spec.noise.pose_std = nr.non_negative("pose_std", 0.0);
       nr.done();
     }
+    spec.look.tag.id = static_cast<int>(i);
+    if (YAML::Node ln = r.optional_node("look")) {
+      MapReader lr(ln, r.key_path("look"), file);
+      spec.look.height = lr.positive("height", spec.look.height);
+      spec.look.colour = read_rgb(lr, "rgb", spec.look.colour);
+      lr.done();
+    }
+    if (YAML::Node tn = r.optional_node("tag")) {
+      MapReader tr(tn, r.key_path("tag"), file);
+      spec.look.tag.family = tr.string("family", spec.look.tag.family);
+      spec.look.tag.id = tr.integer("id", spec.look.tag.id);
+      spec.look.tag.size = tr.positive("size", spec.look.tag.size);
+      if (YAML::Node o = tr.optional_node("offset")) spec.look.tag.offset = read_point(o, file, tr.key_path("offset"));
+      spec.look.tag.yaw = deg_to_rad(tr.number("yaw_deg", 0.0));
+      tr.done();
+    }
+    try {
+      validate_tag_fits(spec.look, spec.config.body_radius, r.key_path("tag"));
+    } catch (const std::invalid_argument& e) {
+      config_fail(file, r.key_path("tag"), e.what());
+    }
     spec.start_key = r.key_path("start");
     spec.goal_key = r.key_path("goal");
     r.done();
@@ -238,6 +332,42 @@ Scenario load_scenario(const std::filesystem::path& path) {
   top.done();
   validate_scenario(s);
   return s;
+}
+
+calibration::CameraModel scenario_camera(const Scenario& s, std::optional<cv::Size> size) {
+  try {
+    if (!s.camera_file.empty()) {
+      calibration::CameraModel cam = calibration::load_camera_yaml(s.camera_file);
+      if (size && (size->width != cam.intrinsics().width || size->height != cam.intrinsics().height))
+        throw ConfigError("argument --size: the calibration file '" + s.camera_file + "' is for " +
+                          std::to_string(cam.intrinsics().width) + "x" + std::to_string(cam.intrinsics().height));
+      return cam;
+    }
+    calibration::OverheadRig rig;
+    const Arena& a = s.world.arena;
+    if (s.camera_rig) {
+      rig = *s.camera_rig;
+    } else {
+      // Straight down over the centre, high enough that the arena and 5 % around it are in view.
+      rig.hfov = control::deg_to_rad(70.0);
+      rig.target = Vec2(0.5 * (a.xmin + a.xmax), 0.5 * (a.ymin + a.ymax));
+    }
+    if (size) {
+      rig.width = size->width;
+      rig.height_px = size->height;
+    }
+    if (!s.camera_rig) {
+      const double tan_h = std::tan(rig.hfov / 2.0), tan_v = tan_h * rig.height_px / rig.width;
+      rig.height = std::max(1.05 * (a.xmax - a.xmin) / 2.0 / tan_h, 1.05 * (a.ymax - a.ymin) / 2.0 / tan_v);
+    }
+    return calibration::CameraModel::from_rig(rig);
+  } catch (const std::invalid_argument& e) {
+    rethrow_keyed(s.source, e);
+  } catch (const ConfigError&) {
+    throw;
+  } catch (const std::runtime_error& e) {
+    throw ConfigError(e.what());
+  }
 }
 
 namespace {

@@ -141,11 +141,11 @@ seed: 42
 arena: {xmin: -1, ymin: -2, xmax: 5, ymax: 4, walls: false}
 obstacles:
   - {type: circle, x: 2.0, y: 1.0, radius: 0.3}
-  - {type: box, x: 3.0, y: -1.0, width: 0.4, height: 0.6, yaw_deg: 30}
+  - {type: box, x: 3.0, y: -1.0, size_x: 0.4, size_y: 0.6, yaw_deg: 30}
   - {type: polygon, points: [[0, 2], [1, 2], [0.5, 3]]}
 moving_obstacles:
   - {type: circle, radius: 0.15, path: [[4, 3], [4, -1]], speed: 0.25, mode: loop, start_time: 2}
-  - {type: box, width: 0.2, height: 0.3, path: [[-0.5, 3.5], [1.5, 3.5]]}
+  - {type: box, size_x: 0.2, size_y: 0.3, path: [[-0.5, 3.5], [1.5, 3.5]]}
 sensor: {rays: 8, fov_deg: 180, max_range: 1.2, noise_std: 0.01, dropout: 0.05}
 controller:
   type: potential-field
@@ -453,9 +453,9 @@ TEST(ScenarioErrors, NegativeSize) {
   expect_config_error(f, {"'obstacles[0].radius'", "must be positive"});
   const fs::path f2 = tmp.write("s2.yaml", std::string(kArena) +
                                                "obstacles:\n"
-                                               "  - {type: box, x: 2, y: 2.5, width: 0.2, height: 0}\n" +
+                                               "  - {type: box, x: 2, y: 2.5, size_x: 0.2, size_y: 0}\n" +
                                                kOneRobot);
-  expect_config_error(f2, {"'obstacles[0].height'", "must be positive"});
+  expect_config_error(f2, {"'obstacles[0].size_y'", "must be positive"});
   const fs::path f3 = tmp.write("s3.yaml", std::string(kArena) + "robot: {body_radius: -0.1}\n" + kOneRobot);
   expect_config_error(f3, {"'robot.body_radius'", "must be positive"});
 }
@@ -480,7 +480,7 @@ TEST(ScenarioErrors, StartInsideAnObstacle) {
   TempDir tmp;
   const fs::path f = tmp.write("s.yaml", std::string(kArena) +
                                              "obstacles:\n"
-                                             "  - {type: box, x: 0.5, y: 1.5, width: 0.4, height: 0.4}\n" +
+                                             "  - {type: box, x: 0.5, y: 1.5, size_x: 0.4, size_y: 0.4}\n" +
                                              kOneRobot);
   expect_config_error(f, {"'robots[0].start'", "overlaps an obstacle"});
   // Free centre, but the body (radius 0.1 m) reaches into a circle 0.05 m away.

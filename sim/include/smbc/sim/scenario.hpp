@@ -8,9 +8,11 @@
 #include <string>
 #include <vector>
 
+#include "smbc/calibration/camera_model.hpp"
 #include "smbc/control/controller.hpp"
 #include "smbc/sim/diff_drive.hpp"
 #include "smbc/sim/range_sensor.hpp"
+#include "smbc/sim/renderer.hpp"
 #include "smbc/sim/world.hpp"
 #include "smbc/sim/yaml_reader.hpp"
 
@@ -22,6 +24,7 @@ struct RobotSpec {
   control::Vec2 goal = control::Vec2::Zero();
   control::RobotConfig config;
   DiffDriveNoise noise;
+  RobotLook look;  // for the synthetic camera; the tag id defaults to the robot's index
   // Where start and goal came from, for error messages: a key path such as "robots[0].start",
   // or a command-line argument such as "--start".
   std::string start_key;
@@ -38,8 +41,17 @@ struct Scenario {
   control::ControllerParams controller;
   RangeSensorParams sensor;
   std::vector<RobotSpec> robots;
+  // The synthetic overhead camera (smbc synth): a calibration file, or a rig; without either, a
+  // straight-down rig over the arena's centre, high enough to see all of it with a 70 degree lens.
+  std::string camera_file;
+  std::optional<calibration::OverheadRig> camera_rig;
+  RenderParams render;
   std::string source;  // the file it was read from, for error messages
 };
+
+// The camera of a scenario (see Scenario::camera_file); `size`, when given, replaces the image size
+// of a rig (not of a calibration file: its intrinsics belong to its size). Throws ConfigError.
+calibration::CameraModel scenario_camera(const Scenario& s, std::optional<cv::Size> size = std::nullopt);
 
 // Reads and validates a scenario file; throws ConfigError with file, key and problem.
 Scenario load_scenario(const std::filesystem::path& file);

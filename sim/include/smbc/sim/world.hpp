@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "smbc/control/grid.hpp"
+#include "smbc/sim/appearance.hpp"
 #include "smbc/sim/geometry.hpp"
 #include "smbc/sim/moving_obstacle.hpp"
 
@@ -31,6 +32,10 @@ struct World {
   std::vector<Shape> obstacles;                 // static
   std::vector<MovingObstacle> moving;
   std::vector<control::OccupancyGrid> grids;
+  // For the renderer only; entries missing at the end take ObstacleLook's defaults.
+  std::vector<ObstacleLook> obstacle_looks;     // per static obstacle
+  std::vector<ObstacleLook> moving_looks;       // per moving obstacle
+  std::vector<ObstacleLook> grid_looks;         // per grid (every occupied cell is a block)
 };
 
 // Grid cells farther than this from a point do not count for clearance (m): a clearance above

@@ -1,0 +1,273 @@
+#include "synth_command.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+#include <regex>
+#include <sstream>
+#include <unistd.h>
+
+#include "errors.hpp"
+#include "output.hpp"
+#include "smbc/calibration/tag_family.hpp"
+#include "smbc/sim/renderer.hpp"
+#include "smbc/sim/simulation.hpp"
+
+namespace smbc::apps {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct SynthOptions {
+  std::string scenario;
+  std::string out;
+  double fps = 30.0;
+  std::string size;
+  std::string format = "mp4";
+  std::string controller;
+  double duration = 0.0;
+};
+
+cv::Size parse_size(const std::string& s) {
+  std::smatch m;
+  if (!std::regex_match(s, m, std::regex(R"((\d{1,5})x(\d{1,5}))")))
+    throw UsageError("argument --size: expected WIDTHxHEIGHT, e.g. 1280x720, got '" + s + "'");
+  const int w = std::stoi(m[1]), h = std::stoi(m[2]);
+  if (w < 16 || h < 16 || w > 8192 || h > 8192) throw UsageError("argument --size: each side must be 16..8192 px");
+  return {w, h};
+}
+
+// Frames go to a temporary file or folder beside the target and are renamed at the end.
+class FrameSink {
+ public:
+  FrameSink(const fs::path& dir, const std::string& format, double fps, cv::Size size) : format_(format) {
+    const std::string tag = ".tmp" + std::to_string(::getpid());
+    if (format == "mp4") {
+      target_ = dir / "frames.mp4";
+      temp_ = dir / ("frames" + tag + ".mp4");
+      // H.264 where OpenCV's FFmpeg has an encoder for it, else MPEG-4 part 2.
+      for (const char* cc : {"avc1", "mp4v"}) {
+        writer_.open(temp_.string(), cv::CAP_FFMPEG, cv::VideoWriter::fourcc(cc[0], cc[1], cc[2], cc[3]), fps, size);
+        if (writer_.isOpened()) break;
+      }
+      if (!writer_.isOpened()) throw std::runtime_error("cannot open an mp4 writer (OpenCV's FFmpeg backend) for '" + target_.string() + "'");
+    } else {
+      target_ = dir / "frames";
+      temp_ = dir / ("frames" + tag);
+      fs::create_directories(temp_);
+    }
+  }
+  ~FrameSink() {
+    if (!done_) {
+      writer_.release();
+      std::error_code ec;
+      fs::remove_all(temp_, ec);
+    }
+  }
+  void write(const cv::Mat& frame, std::uint64_t index) {
+    if (format_ == "mp4") {
+      writer_.write(frame);
+    } else {
+      std::ostringstream name;
+      name << "frame_" << std::setw(6) << std::setfill('0') << index << ".png";
+      if (!cv::imwrite((temp_ / name.str()).string(), frame)) throw std::runtime_error("cannot write frame " + name.str());
+    }
+  }
+  void commit() {
+    writer_.release();
+    std::error_code ec;
+    fs::remove_all(target_, ec);
+    fs::rename(temp_, target_);
+    done_ = true;
+  }
+  const fs::path& target() const { return target_; }
+
+ private:
+  std::string format_;
+  fs::path target_, temp_;
+  cv::VideoWriter writer_;
+  bool done_ = false;
+};
+
+void run_synth(const SynthOptions& o) {
+  sim::Scenario sc = sim::load_scenario(o.scenario);
+  if (!o.controller.empty()) {
+    const auto kind = control::parse_controller_kind(o.controller);
+    if (!kind) throw UsageError("argument --controller: must be smc, paper-literal or potential-field, got '" + o.controller + "'");
+    sc.controller.kind = *kind;
+  }
+  if (!(o.fps > 0.0 && o.fps <= 240.0)) throw UsageError("argument --fps: must be in (0, 240]");
+  if (o.format != "mp4" && o.format != "png") throw UsageError("argument --format: must be mp4 or png, got '" + o.format + "'");
+  if (o.duration < 0.0) throw UsageError("argument --duration: must not be negative");
+  if (o.duration > 0.0) sc.duration = o.duration;
+  const std::optional<cv::Size> size = o.size.empty() ? std::nullopt : std::optional<cv::Size>(parse_size(o.size));
+  const calibration::CameraModel camera = sim::scenario_camera(sc, size);
+  const sim::Renderer renderer(camera, sc.render);
+
+  const fs::path dir(o.out);
+  make_output_dir(dir);
+  const cv::Size image(camera.intrinsics().width, camera.intrinsics().height);
+  FrameSink frames(dir, o.format, o.fps, image);
+  AtomicFile gt(dir / "groundtruth.csv");
+  gt.stream() << std::setprecision(10) << "frame,t,robot,tag_id,x,y,yaw,c0_u,c0_v,c1_u,c1_v,c2_u,c2_v,c3_u,c3_v\n";
+
+  sim::Simulation simulation(sc);
+  std::vector<sim::RobotState> states(sc.robots.size());
+  for (std::size_t i = 0; i < sc.robots.size(); ++i) {
+    states[i].radius = sc.robots[i].config.body_radius;
+    states[i].look = sc.robots[i].look;
+  }
+  std::uint64_t frame = 0;
+  auto render_due = [&] {
+    // Frames at k / fps exactly: the plants are carried forward from the last tick with the wheel
+    // speeds they apply during the next period.
+    while (true) {
+      const double tf = frame / o.fps;
+      if (tf > simulation.time() + sc.dt - 1e-9 || tf > sc.duration + 1e-9) return;
+      const double ahead = tf - simulation.time();
+      for (std::size_t i = 0; i < states.size(); ++i) {
+        const auto& plant = simulation.robots()[i];
+        states[i].velocity = plant.velocity();
+        states[i].pose = control::integrate_pose(plant.pose(), states[i].velocity, ahead);
+      }
+      frames.write(renderer.render(sc.world, tf, states, frame), frame);
+      for (std::size_t i = 0; i < states.size(); ++i) {
+        const auto c = renderer.tag_corners_px(states[i]);
+        const auto& p = states[i].pose;
+        gt.stream() << frame << ',' << tf << ',' << i << ',' << states[i].look.tag.id << ',' << p.x << ',' << p.y << ','
+                    << p.yaw;
+        for (const auto& q : c) gt.stream() << ',' << q.x() << ',' << q.y();
+        gt.stream() << '\n';
+      }
+      ++frame;
+    }
+  };
+  render_due();
+  while (simulation.step()) render_due();  // ends when every robot has stopped, or at the duration
+
+  // The camera file is written by the calibration module under a temporary name, and renamed with
+  // the rest, so that a failure leaves no partial set.
+  const fs::path cam_tmp = dir / (".camera.tmp" + std::to_string(::getpid()) + ".yaml");
+  calibration::save_camera_yaml(camera, cam_tmp);
+  AtomicFile world(dir / "scenario.yaml");
+  {
+    std::ifstream in(o.scenario, std::ios::binary);
+    world.stream() << in.rdbuf();
+  }
+  try {
+    AtomicFile::commit_all({&gt, &world});
+  } catch (...) {
+    fs::remove(cam_tmp);
+    throw;
+  }
+  fs::rename(cam_tmp, dir / "camera.yaml");
+  frames.commit();
+  std::cout << sc.name << ": " << frame << " frames of " << image.width << "x" << image.height << " at " << o.fps
+            << " fps -> " << frames.target().string() << "\n";
+}
+
+struct TagsOptions {
+  std::string family = "tag36h11";
+  std::string ids = "0-9";
+  double size_mm = 80.0;
+  int dpi = 300;
+  std::string out;
+};
+
+std::vector<int> parse_ids(const std::string& s) {
+  std::vector<int> ids;
+  std::stringstream ss(s);
+  std::string part;
+  std::smatch m;
+  while (std::getline(ss, part, ',')) {
+    if (std::regex_match(part, m, std::regex(R"((\d{1,6})-(\d{1,6}))"))) {
+      const int a = std::stoi(m[1]), b = std::stoi(m[2]);
+      if (b < a) throw UsageError("argument --ids: range '" + part + "' runs backwards");
+      for (int i = a; i <= b; ++i) ids.push_back(i);
+    } else if (std::regex_match(part, std::regex(R"(\d{1,6})"))) {
+      ids.push_back(std::stoi(part));
+    } else {
+      throw UsageError("argument --ids: expected ids like 0-9 or 1,4,7, got '" + part + "'");
+    }
+  }
+  if (ids.empty()) throw UsageError("argument --ids: no ids given");
+  return ids;
+}
+
+// A printable tag: the pattern with a one-cell white quiet border, on a white page with the family,
+// id and printed size in the margin. Pixels per cell are whole, so the printed size is exact at `dpi`.
+void run_tags(const TagsOptions& o) {
+  if (!(o.size_mm > 0.0 && o.size_mm <= 2000.0)) throw UsageError("argument --size-mm: must be in (0, 2000]");
+  if (o.dpi < 50 || o.dpi > 2400) throw UsageError("argument --dpi: must be 50..2400");
+  std::vector<int> ids = parse_ids(o.ids);
+  int codes = 0;
+  try {
+    codes = calibration::tag_family_size(o.family);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(std::string("argument --family: ") + e.what());
+  }
+  for (int id : ids)
+    if (id >= codes) throw UsageError("argument --ids: " + o.family + " has ids 0.." + std::to_string(codes - 1) + ", got " + std::to_string(id));
+  make_output_dir(o.out);
+  std::vector<std::unique_ptr<AtomicFile>> files;
+  for (int id : ids) {
+    const calibration::TagImage t = calibration::tag_image(o.family, id);
+    const double px_per_mm = o.dpi / 25.4;
+    const int cell = std::max(1, static_cast<int>(std::lround(o.size_mm * px_per_mm / t.width_at_border)));
+    const double printed_mm = cell * t.width_at_border / px_per_mm;
+    const int pattern = (t.total_width + 2) * cell;  // with the quiet border
+    const int margin = std::max(40, cell), text_h = std::max(40, o.dpi / 6);
+    cv::Mat page(pattern + 2 * margin + text_h, pattern + 2 * margin, CV_8UC1, cv::Scalar(255));
+    for (int r = 0; r < t.total_width; ++r)
+      for (int c = 0; c < t.total_width; ++c)
+        if (t.at(r, c) == 0) cv::rectangle(page, cv::Rect(margin + (c + 1) * cell, margin + (r + 1) * cell, cell, cell), cv::Scalar(0), cv::FILLED);
+    // Thin grey cut marks at the quiet border's corners.
+    cv::rectangle(page, cv::Rect(margin - 1, margin - 1, pattern + 2, pattern + 2), cv::Scalar(200), 1);
+    std::ostringstream label;
+    label << o.family << " id " << id << "  |  " << std::fixed << std::setprecision(1) << printed_mm
+          << " mm black square at " << o.dpi << " dpi (print at 100 %)";
+    const double scale = std::max(0.4, text_h / 60.0);
+    cv::putText(page, label.str(), cv::Point(margin, pattern + 2 * margin + text_h / 2), cv::FONT_HERSHEY_SIMPLEX, scale,
+                cv::Scalar(0), std::max(1, static_cast<int>(scale * 1.5)), cv::LINE_AA);
+    std::vector<uchar> png;
+    cv::imencode(".png", page, png);
+    std::ostringstream name;
+    name << o.family << "_" << std::setw(5) << std::setfill('0') << id << ".png";
+    files.push_back(std::make_unique<AtomicFile>(fs::path(o.out) / name.str()));
+    files.back()->stream().write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
+  }
+  for (auto& f : files) f->commit();
+  std::cout << ids.size() << " " << o.family << " tags of " << o.size_mm << " mm at " << o.dpi << " dpi -> " << o.out << "\n";
+}
+
+}  // namespace
+
+void add_synth_commands(CLI::App& app) {
+  auto o = std::make_shared<SynthOptions>();
+  CLI::App* sub = app.add_subcommand("synth", "Render a scenario as an overhead camera sees it, with ground truth");
+  sub->add_option("scenario", o->scenario, "Scenario YAML file")->required();
+  sub->add_option("--out", o->out, "Output folder")->required();
+  sub->add_option("--fps", o->fps, "Frames per second")->capture_default_str();
+  sub->add_option("--size", o->size, "Image size WIDTHxHEIGHT (default: the scenario's camera)");
+  sub->add_option("--format", o->format, "mp4 | png")->capture_default_str();
+  sub->add_option("--controller", o->controller, "smc | paper-literal | potential-field (default: the scenario's)");
+  sub->add_option("--duration", o->duration, "Seconds to render (default: the scenario's duration)");
+  sub->callback([o] { run_synth(*o); });
+
+  auto t = std::make_shared<TagsOptions>();
+  CLI::App* tags = app.add_subcommand("tags", "Write printable AprilTag images");
+  tags->add_option("--family", t->family, "libapriltag family")->capture_default_str();
+  tags->add_option("--ids", t->ids, "Ids: ranges and lists, e.g. 0-9 or 1,4,7")->capture_default_str();
+  tags->add_option("--size-mm", t->size_mm, "Printed edge of the tag's square (black border for tag36h11), mm")->capture_default_str();
+  tags->add_option("--dpi", t->dpi, "Printer resolution the image is made for")->capture_default_str();
+  tags->add_option("--out", t->out, "Output folder")->required();
+  tags->callback([t] { run_tags(*t); });
+}
+
+}  // namespace smbc::apps

@@ -1,0 +1,19 @@
+# smbc::calibration: the camera model, calibration files, AprilTag families (later: calibration
+# procedures).
+
+# libapriltag (Debian's libapriltag-dev ships no CMake config and a pkg-config file without the
+# include folder its headers need).
+find_path(APRILTAG_INCLUDE_DIR apriltag.h PATH_SUFFIXES apriltag REQUIRED)
+find_library(APRILTAG_LIBRARY apriltag REQUIRED)
+find_library(APRILTAG_UTILS_LIBRARY apriltag-utils REQUIRED)  # image_u8_*, zarray_* in Debian's split
+add_library(smbc_apriltag INTERFACE)
+add_library(smbc::apriltag ALIAS smbc_apriltag)
+target_include_directories(smbc_apriltag SYSTEM INTERFACE ${APRILTAG_INCLUDE_DIR})
+target_link_libraries(smbc_apriltag INTERFACE ${APRILTAG_LIBRARY} ${APRILTAG_UTILS_LIBRARY})
+
+file(GLOB SMBC_CALIBRATION_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(smbc_calibration ${SMBC_CALIBRATION_SOURCES})
+add_library(smbc::calibration ALIAS smbc_calibration)
+target_include_directories(smbc_calibration PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(smbc_calibration PUBLIC smbc::control Eigen3::Eigen
+                      PRIVATE opencv_core opencv_calib3d yaml-cpp smbc::apriltag smbc_warnings)

@@ -1,0 +1,382 @@
+// Calibration files.
+//
+//   1. Ours: OpenCV FileStorage YAML with the keys of OpenCV's calibration sample (image_width,
+//      image_height, camera_matrix, distortion_coefficients, avg_reprojection_error) plus the floor
+//      pose (camera_from_world_rotation 3x3, camera_from_world_translation 3x1, m). The distortion
+//      model follows from the coefficient count: 5 = plumb_bob, 8 = rational.
+//   2. ROS camera_info YAML (the format camera_calibration writes and camera_info_manager reads),
+//      read and written with yaml-cpp; intrinsics only. Written with rectification_matrix = I and
+//      projection_matrix = [K | 0] (a monocular, unrectified camera); on load both are ignored.
+//   3. Every load checks every key and throws std::runtime_error "FILE: key 'KEY': what is wrong";
+//      every save writes a temporary file next to the target and renames it over the target, so a
+//      reader never sees a half-written file.
+#include <yaml-cpp/yaml.h>
+
+#include <array>
+#include <atomic>
+#include <cmath>
+#include <fstream>
+#include <opencv2/core.hpp>
+#include <random>
+#include <sstream>
+#include <stdexcept>
+#include <system_error>
+
+#include "smbc/calibration/camera_model.hpp"
+
+namespace smbc::calibration {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string num(double v) {
+  std::ostringstream s;
+  s.precision(10);
+  s << v;
+  return s.str();
+}
+
+[[noreturn]] void fail(const fs::path& file, const std::string& key, const std::string& what) {
+  throw std::runtime_error(file.string() + ": key '" + key + "': " + what);
+}
+
+[[noreturn]] void fail_file(const fs::path& file, const std::string& what) {
+  throw std::runtime_error(file.string() + ": " + what);
+}
+
+std::string read_text(const fs::path& file) {
+  std::error_code ec;
+  if (!fs::is_regular_file(file, ec)) fail_file(file, "cannot read calibration file");
+  std::ifstream in(file, std::ios::binary);
+  if (!in.is_open()) fail_file(file, "cannot read calibration file");
+  std::ostringstream s;
+  s << in.rdbuf();
+  if (in.bad()) fail_file(file, "cannot read calibration file");
+  return s.str();
+}
+
+// Writes `text` to a unique temporary name in the target's folder, then renames it over `file`.
+void write_atomically(const fs::path& file, const std::string& text) {
+  static std::atomic<unsigned> counter{0};
+  std::random_device rd;
+  const fs::path tmp = file.string() + ".tmp-" + std::to_string(rd()) + "-" + std::to_string(counter++);
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    out << text;
+    out.flush();
+    if (!out) {
+      out.close();
+      std::error_code ec;
+      fs::remove(tmp, ec);
+      fail_file(file, "cannot write calibration file (temporary " + tmp.string() + ")");
+    }
+  }
+  std::error_code ec;
+  fs::rename(tmp, file, ec);
+  if (ec) {
+    std::error_code ignored;
+    fs::remove(tmp, ignored);
+    fail_file(file, "cannot write calibration file: " + ec.message());
+  }
+}
+
+std::size_t coefficient_count(DistortionModel m) { return m == DistortionModel::Rational ? 8 : 5; }
+
+// The checks of validate(Intrinsics), phrased with the file's keys. K is row-major 3x3.
+Intrinsics make_intrinsics(const fs::path& file, int width, int height, const std::array<double, 9>& K,
+                           const std::vector<double>& dist, DistortionModel model, const std::string& dist_key) {
+  const std::string km = "camera_matrix";
+  for (double v : K) {
+    if (!std::isfinite(v)) fail(file, km, "must be finite, got " + num(v));
+  }
+  if (!(K[0] > 0.0)) fail(file, km, "fx (element 0,0) must be positive, got " + num(K[0]));
+  if (!(K[4] > 0.0)) fail(file, km, "fy (element 1,1) must be positive, got " + num(K[4]));
+  if (std::abs(K[1]) > 1e-9 * K[0]) fail(file, km, "skew (element 0,1) must be 0, got " + num(K[1]));
+  if (K[3] != 0.0 || K[6] != 0.0 || K[7] != 0.0 || K[8] != 1.0) {
+    fail(file, km, "must have the form [fx 0 cx; 0 fy cy; 0 0 1]");
+  }
+  for (std::size_t i = 0; i < dist.size(); ++i) {
+    if (!std::isfinite(dist[i])) fail(file, dist_key, "coefficient " + std::to_string(i) + " must be finite, got " + num(dist[i]));
+  }
+  Intrinsics k;
+  k.width = width;
+  k.height = height;
+  k.fx = K[0];
+  k.fy = K[4];
+  k.cx = K[2];
+  k.cy = K[5];
+  k.model = model;
+  k.distortion = dist;
+  try {
+    validate(k);
+  } catch (const std::invalid_argument& e) {
+    fail_file(file, e.what());  // not reached after the checks above; kept as a guard
+  }
+  return k;
+}
+
+// ---- OpenCV FileStorage ----------------------------------------------------------------------
+
+cv::FileNode cv_required(const cv::FileStorage& fs, const fs::path& file, const char* key) {
+  cv::FileNode n = fs[key];
+  if (n.empty() || n.isNone()) fail(file, key, "missing");
+  return n;
+}
+
+int cv_positive_int(const cv::FileStorage& fs, const fs::path& file, const char* key) {
+  const cv::FileNode n = cv_required(fs, file, key);
+  if (!n.isInt()) fail(file, key, "must be an integer");
+  const int v = static_cast<int>(n);
+  if (v <= 0) fail(file, key, "must be positive, got " + std::to_string(v));
+  return v;
+}
+
+// A matrix of one channel, as CV_64F; `shape` names the expected size in errors.
+cv::Mat cv_matrix(const cv::FileStorage& fs, const fs::path& file, const char* key, const std::string& shape) {
+  const cv::FileNode n = cv_required(fs, file, key);
+  const std::string what = "must be a " + shape + " matrix";
+  if (!n.isMap()) fail(file, key, what);
+  cv::Mat m;
+  try {
+    n >> m;
+  } catch (const cv::Exception&) {
+    fail(file, key, what);
+  }
+  if (m.empty() || m.channels() != 1 || m.dims != 2) fail(file, key, what);
+  cv::Mat d;
+  m.convertTo(d, CV_64F);
+  for (int r = 0; r < d.rows; ++r) {
+    for (int c = 0; c < d.cols; ++c) {
+      if (!std::isfinite(d.at<double>(r, c))) fail(file, key, "must be finite, got " + num(d.at<double>(r, c)));
+    }
+  }
+  return d;
+}
+
+std::string mat_size(const cv::Mat& m) { return std::to_string(m.rows) + "x" + std::to_string(m.cols); }
+
+}  // namespace
+
+CameraModel load_camera_yaml(const fs::path& file) {
+  const std::string text = read_text(file);
+  cv::FileStorage store;
+  try {
+    if (!store.open(text, cv::FileStorage::READ | cv::FileStorage::MEMORY | cv::FileStorage::FORMAT_YAML)) {
+      fail_file(file, "cannot read calibration file");
+    }
+  } catch (const cv::Exception& e) {
+    fail_file(file, "cannot parse calibration file: " + e.err);
+  }
+
+  const int width = cv_positive_int(store, file, "image_width");
+  const int height = cv_positive_int(store, file, "image_height");
+
+  const cv::Mat Km = cv_matrix(store, file, "camera_matrix", "3x3");
+  if (Km.rows != 3 || Km.cols != 3) fail(file, "camera_matrix", "must be a 3x3 matrix, got " + mat_size(Km));
+  std::array<double, 9> K{};
+  for (int i = 0; i < 9; ++i) K[static_cast<std::size_t>(i)] = Km.at<double>(i / 3, i % 3);
+
+  const cv::Mat Dm = cv_matrix(store, file, "distortion_coefficients", "1x5 or 1x8");
+  const int count = static_cast<int>(Dm.total());
+  if (!((Dm.rows == 1 || Dm.cols == 1) && (count == 5 || count == 8))) {
+    fail(file, "distortion_coefficients", "must be a 1x5 (plumb_bob) or 1x8 (rational) matrix, got " + mat_size(Dm));
+  }
+  std::vector<double> dist(static_cast<std::size_t>(count));
+  for (int i = 0; i < count; ++i) dist[static_cast<std::size_t>(i)] = Dm.at<double>(Dm.rows == 1 ? 0 : i, Dm.rows == 1 ? i : 0);
+  const DistortionModel model = count == 8 ? DistortionModel::Rational : DistortionModel::PlumbBob;
+
+  if (const cv::FileNode e = store["avg_reprojection_error"]; !e.empty() && !e.isNone()) {
+    if (!e.isReal() && !e.isInt()) fail(file, "avg_reprojection_error", "must be a number");
+  }
+
+  const Intrinsics k = make_intrinsics(file, width, height, K, dist, model, "distortion_coefficients");
+
+  const cv::Mat Rm = cv_matrix(store, file, "camera_from_world_rotation", "3x3");
+  if (Rm.rows != 3 || Rm.cols != 3) fail(file, "camera_from_world_rotation", "must be a 3x3 matrix, got " + mat_size(Rm));
+  Eigen::Matrix3d R;
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) R(r, c) = Rm.at<double>(r, c);
+  }
+  const double orth = (R.transpose() * R - Eigen::Matrix3d::Identity()).norm();
+  if (orth > 1e-6) fail(file, "camera_from_world_rotation", "must be a rotation matrix: |R^T R - I| = " + num(orth));
+  if (R.determinant() < 0.0) {
+    fail(file, "camera_from_world_rotation", "must be a rotation matrix: determinant is " + num(R.determinant()) + ", not +1");
+  }
+
+  const cv::Mat tm = cv_matrix(store, file, "camera_from_world_translation", "3x1");
+  if (tm.total() != 3 || (tm.rows != 1 && tm.cols != 1)) {
+    fail(file, "camera_from_world_translation", "must be a 3x1 matrix, got " + mat_size(tm));
+  }
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = R;
+  for (int i = 0; i < 3; ++i) T.translation()(i) = tm.at<double>(tm.rows == 1 ? 0 : i, tm.rows == 1 ? i : 0);
+
+  try {
+    return CameraModel(k, T);
+  } catch (const std::invalid_argument& e) {
+    fail_file(file, e.what());
+  }
+}
+
+void save_camera_yaml(const CameraModel& camera, const fs::path& file, double avg_reprojection_error) {
+  const Intrinsics& k = camera.intrinsics();
+  const cv::Mat K = (cv::Mat_<double>(3, 3) << k.fx, 0.0, k.cx, 0.0, k.fy, k.cy, 0.0, 0.0, 1.0);
+  const cv::Mat D = cv::Mat(k.distortion, true).reshape(1, 1);  // 1xN
+  cv::Mat R(3, 3, CV_64F), t(3, 1, CV_64F);
+  const Eigen::Isometry3d& T = camera.camera_from_world();
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) R.at<double>(r, c) = T.linear()(r, c);
+    t.at<double>(r, 0) = T.translation()(r);
+  }
+
+  std::string text;
+  try {
+    cv::FileStorage out(".yaml", cv::FileStorage::WRITE | cv::FileStorage::MEMORY | cv::FileStorage::FORMAT_YAML);
+    out << "image_width" << k.width;
+    out << "image_height" << k.height;
+    out << "camera_matrix" << K;
+    out.writeComment(k.model == DistortionModel::Rational ? "rational: k1 k2 p1 p2 k3 k4 k5 k6"
+                                                           : "plumb_bob: k1 k2 p1 p2 k3");
+    out << "distortion_coefficients" << D;
+    if (avg_reprojection_error >= 0.0) out << "avg_reprojection_error" << avg_reprojection_error;
+    out.writeComment("floor pose: X_camera = R X_floor + t (floor: REP-103, z up; camera: OpenCV, z forward), m");
+    out << "camera_from_world_rotation" << R;
+    out << "camera_from_world_translation" << t;
+    text = out.releaseAndGetString();
+  } catch (const cv::Exception& e) {
+    fail_file(file, "cannot write calibration file: " + e.err);
+  }
+  write_atomically(file, text);
+}
+
+// ---- ROS camera_info -------------------------------------------------------------------------
+
+namespace {
+
+YAML::Node ros_required(const YAML::Node& root, const fs::path& file, const char* key) {
+  YAML::Node n = root[key];
+  if (!n || n.IsNull()) fail(file, key, "missing");
+  return n;
+}
+
+int ros_int(const YAML::Node& n, const fs::path& file, const std::string& key) {
+  if (!n.IsScalar()) fail(file, key, "must be an integer");
+  try {
+    return n.as<int>();
+  } catch (const YAML::Exception&) {
+    fail(file, key, "must be an integer, got '" + n.Scalar() + "'");
+  }
+}
+
+int ros_positive_int(const YAML::Node& root, const fs::path& file, const char* key) {
+  const int v = ros_int(ros_required(root, file, key), file, key);
+  if (v <= 0) fail(file, key, "must be positive, got " + std::to_string(v));
+  return v;
+}
+
+// {rows: R, cols: C, data: [R*C numbers]}, row-major.
+std::vector<double> ros_matrix(const YAML::Node& root, const fs::path& file, const char* key, int rows, int cols) {
+  const YAML::Node n = ros_required(root, file, key);
+  const std::string shape = std::to_string(rows) + "x" + std::to_string(cols);
+  if (!n.IsMap()) fail(file, key, "must be a " + shape + " matrix {rows, cols, data}");
+  const std::string k = key;
+  const auto dimension = [&](const char* name) {
+    const YAML::Node d = n[name];
+    if (!d || d.IsNull()) fail(file, k + "." + name, "missing");
+    return ros_int(d, file, k + "." + name);
+  };
+  const int r = dimension("rows");
+  const int c = dimension("cols");
+  if (r != rows || c != cols) {
+    fail(file, key, "must be a " + shape + " matrix, got rows: " + std::to_string(r) + ", cols: " + std::to_string(c));
+  }
+  const YAML::Node data = n["data"];
+  if (!data || !data.IsSequence()) fail(file, k + ".data", "missing or not a list");
+  if (data.size() != static_cast<std::size_t>(rows * cols)) {
+    fail(file, k + ".data", "must have " + std::to_string(rows * cols) + " numbers, got " + std::to_string(data.size()));
+  }
+  std::vector<double> v;
+  v.reserve(data.size());
+  for (std::size_t i = 0; i < data.size(); ++i) {
+    const YAML::Node e = data[i];
+    double x = 0.0;
+    try {
+      if (!e.IsScalar()) throw YAML::Exception(YAML::Mark::null_mark(), "");
+      x = e.as<double>();
+    } catch (const YAML::Exception&) {
+      fail(file, k + ".data", "element " + std::to_string(i) + " must be a number");
+    }
+    if (!std::isfinite(x)) fail(file, k + ".data", "element " + std::to_string(i) + " must be finite, got " + num(x));
+    v.push_back(x);
+  }
+  return v;
+}
+
+}  // namespace
+
+Intrinsics load_camera_info(const fs::path& file) {
+  const std::string text = read_text(file);
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    fail_file(file, "cannot parse YAML: " + e.msg + " (line " + std::to_string(e.mark.line + 1) + ")");
+  }
+  if (!root.IsMap()) fail_file(file, "must be a YAML map of keys (ROS camera_info)");
+
+  const int width = ros_positive_int(root, file, "image_width");
+  const int height = ros_positive_int(root, file, "image_height");
+
+  const YAML::Node model_node = ros_required(root, file, "distortion_model");
+  if (!model_node.IsScalar()) fail(file, "distortion_model", "must be plumb_bob or rational_polynomial");
+  const std::string model_name = model_node.Scalar();
+  DistortionModel model = DistortionModel::PlumbBob;
+  if (model_name == "plumb_bob") {
+    model = DistortionModel::PlumbBob;
+  } else if (model_name == "rational_polynomial") {
+    model = DistortionModel::Rational;
+  } else {
+    fail(file, "distortion_model", "must be plumb_bob or rational_polynomial, got '" + model_name + "'");
+  }
+
+  const std::vector<double> Kv = ros_matrix(root, file, "camera_matrix", 3, 3);
+  std::array<double, 9> K{};
+  std::copy(Kv.begin(), Kv.end(), K.begin());
+
+  const int n = static_cast<int>(coefficient_count(model));
+  const YAML::Node dn = ros_required(root, file, "distortion_coefficients");
+  if (dn.IsMap() && dn["cols"] && dn["cols"].IsScalar() && dn["cols"].Scalar() != std::to_string(n)) {
+    fail(file, "distortion_coefficients",
+         "distortion_model '" + model_name + "' needs " + std::to_string(n) + " coefficients, got cols: " + dn["cols"].Scalar());
+  }
+  const std::vector<double> dist = ros_matrix(root, file, "distortion_coefficients", 1, n);
+  return make_intrinsics(file, width, height, K, dist, model, "distortion_coefficients");
+}
+
+void save_camera_info(const Intrinsics& k, const fs::path& file, const std::string& camera_name) {
+  validate(k);
+  const auto matrix = [](YAML::Emitter& out, const char* key, int rows, int cols, const std::vector<double>& data) {
+    out << YAML::Key << key << YAML::Value << YAML::BeginMap;
+    out << YAML::Key << "rows" << YAML::Value << rows;
+    out << YAML::Key << "cols" << YAML::Value << cols;
+    out << YAML::Key << "data" << YAML::Value << YAML::Flow << data;
+    out << YAML::EndMap;
+  };
+  YAML::Emitter out;
+  out.SetDoublePrecision(17);  // max_digits10: doubles round-trip exactly
+  out << YAML::BeginMap;
+  out << YAML::Key << "image_width" << YAML::Value << k.width;
+  out << YAML::Key << "image_height" << YAML::Value << k.height;
+  out << YAML::Key << "camera_name" << YAML::Value << camera_name;
+  matrix(out, "camera_matrix", 3, 3, {k.fx, 0.0, k.cx, 0.0, k.fy, k.cy, 0.0, 0.0, 1.0});
+  out << YAML::Key << "distortion_model" << YAML::Value
+      << (k.model == DistortionModel::Rational ? "rational_polynomial" : "plumb_bob");
+  matrix(out, "distortion_coefficients", 1, static_cast<int>(k.distortion.size()), k.distortion);
+  matrix(out, "rectification_matrix", 3, 3, {1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0});
+  matrix(out, "projection_matrix", 3, 4, {k.fx, 0.0, k.cx, 0.0, 0.0, k.fy, k.cy, 0.0, 0.0, 0.0, 1.0, 0.0});
+  out << YAML::EndMap;
+  if (!out.good()) fail_file(file, "cannot write calibration file: " + out.GetLastError());
+  write_atomically(file, std::string(out.c_str()) + "\n");
+}
+
+}  // namespace smbc::calibration

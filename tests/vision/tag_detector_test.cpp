@@ -1,0 +1,138 @@
+// libapriltag on frames from the renderer: this checks renderer, camera model and detector
+// together (ids, corner order, pixel convention), and the detector on real photographs.
+#include "smbc/vision/tag_detector.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <opencv2/imgcodecs.hpp>
+#include <regex>
+
+#include "smbc/sim/renderer.hpp"
+
+using namespace smbc;
+using Eigen::Vector2d;
+
+namespace {
+
+struct Case {
+  const char* name;
+  double height, tilt_deg, hfov_deg;
+  std::vector<double> distortion;
+};
+
+std::vector<sim::RobotState> robots_on(const Vector2d& centre) {
+  std::vector<sim::RobotState> rs;
+  const double yaws[] = {0.0, 0.7, -2.0, 2.9, 1.6, -0.4};
+  for (int i = 0; i < 6; ++i) {
+    sim::RobotState r;
+    r.pose = {centre.x() + 0.45 * (i % 3 - 1), centre.y() + 0.4 * (i / 3 - 0.5), yaws[i]};
+    r.radius = 0.1;
+    r.look.tag.id = 3 * i + 1;
+    r.look.tag.size = 0.08;
+    rs.push_back(r);
+  }
+  return rs;
+}
+
+}  // namespace
+
+class RenderedTags : public ::testing::TestWithParam<Case> {};
+
+TEST_P(RenderedTags, EveryTagFoundWithItsCornersWithinAThirdOfAPixel) {
+  const Case c = GetParam();
+  SCOPED_TRACE(c.name);
+  calibration::OverheadRig rig;
+  rig.height = c.height;
+  rig.tilt = c.tilt_deg * M_PI / 180.0;
+  rig.hfov = c.hfov_deg * M_PI / 180.0;
+  rig.width = 1280;
+  rig.height_px = 720;
+  rig.target = {1.5, 1.0};
+  if (!c.distortion.empty()) rig.distortion = c.distortion;
+  if (c.distortion.size() == 8) rig.model = calibration::DistortionModel::Rational;
+  const auto cam = calibration::CameraModel::from_rig(rig);
+  sim::RenderParams rp;
+  rp.noise_std = 0.0;
+  rp.light_gradient = 0.0;
+  rp.vignetting = 0.0;
+  const sim::Renderer renderer(cam, rp);
+  sim::World world;
+  world.arena = {0, 0, 3, 2, false};
+  const auto robots = robots_on(rig.target);
+  const cv::Mat frame = renderer.render(world, 0.0, robots, 0);
+
+  vision::TagDetectorParams dp;
+  dp.quad_decimate = 1.0;
+  const vision::TagDetector detector(dp);
+  const auto dets = detector.detect(frame);
+  ASSERT_EQ(dets.size(), robots.size()) << c.name;
+  std::vector<double> errors;
+  for (const auto& r : robots) {
+    const auto it = std::find_if(dets.begin(), dets.end(), [&](const auto& d) { return d.id == r.look.tag.id; });
+    ASSERT_NE(it, dets.end()) << "tag " << r.look.tag.id << " not found, " << c.name;
+    const auto truth = renderer.tag_corners_px(r);
+    for (int k = 0; k < 4; ++k) errors.push_back((it->corners[k] - truth[k]).norm());
+  }
+  std::sort(errors.begin(), errors.end());
+  const double median = errors[errors.size() / 2];
+  EXPECT_LT(median, 0.3) << c.name << ": median corner error " << median << " px, max " << errors.back();
+  EXPECT_LT(errors.back(), 1.0) << c.name;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Rigs, RenderedTags,
+    ::testing::Values(Case{"straight_down", 1.5, 0.0, 70.0, {}}, Case{"tilted_25deg", 1.6, 25.0, 70.0, {}},
+                      Case{"barrel_lens", 1.4, 0.0, 90.0, {-0.25, 0.06, 0.0, 0.0, 0.0}},
+                      Case{"rational_lens_tilted", 1.5, 15.0, 80.0, {0.1, -0.05, 0.001, -0.001, 0.0, 0.3, -0.02, 0.0}}),
+    [](const ::testing::TestParamInfo<Case>& info) { return std::string(info.param.name); });
+
+TEST(TagDetector, UnknownFamilyIsAnError) {
+  vision::TagDetectorParams p;
+  p.family = "tag99h99";
+  EXPECT_THROW(vision::TagDetector{p}, std::invalid_argument);
+}
+
+// The upstream photographs (../shared/data/apriltag/upstream): every reference tag found, corners
+// within 0.25 px (NOTES_anchor.md: libapriltag 3.3.0 reproduces upstream's corners to 0.25 px;
+// the reference uses the pixel-corner convention, 0.5 px off ours).
+TEST(TagDetector, UpstreamPhotographs) {
+  const std::filesystem::path dir = std::filesystem::path(SMBC_SOURCE_DIR) / "../shared/data/apriltag/upstream";
+  if (!std::filesystem::exists(dir)) GTEST_SKIP() << "shared data not found at " << dir << "; skipping";
+  vision::TagDetectorParams p;
+  p.quad_decimate = 1.0;
+  p.refine_edges = false;
+  p.max_hamming = 2;
+  const vision::TagDetector detector(p);
+  int checked = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    if (e.path().extension() != ".jpg") continue;
+    const cv::Mat img = cv::imread(e.path().string(), cv::IMREAD_GRAYSCALE);
+    ASSERT_FALSE(img.empty()) << e.path();
+    const auto dets = detector.detect(img);
+    std::ifstream ref(std::filesystem::path(e.path()).replace_extension(".txt"));
+    std::string line;
+    const std::regex num(R"(-?\d+\.\d+)");
+    while (std::getline(ref, line)) {
+      std::vector<double> v;
+      for (auto it = std::sregex_iterator(line.begin(), line.end(), num); it != std::sregex_iterator(); ++it)
+        v.push_back(std::stod(it->str()));
+      ASSERT_EQ(v.size(), 8u) << line;
+      // The matching detection: the one whose first corner is nearest.
+      double best = 1e9;
+      const vision::TagDetection* match = nullptr;
+      for (const auto& d : dets) {
+        const double dist = (d.corners[0] + Vector2d(0.5, 0.5) - Vector2d(v[0], v[1])).norm();
+        if (dist < best) best = dist, match = &d;
+      }
+      ASSERT_NE(match, nullptr);
+      for (int k = 0; k < 4; ++k)
+        EXPECT_LT((match->corners[k] + Vector2d(0.5, 0.5) - Vector2d(v[2 * k], v[2 * k + 1])).norm(), 0.25)
+            << e.path().filename() << " corner " << k;
+      ++checked;
+    }
+  }
+  EXPECT_GE(checked, 40);
+}
