@@ -177,11 +177,16 @@ CameraModel CameraModel::from_rig(const OverheadRig& rig) {
 
 Eigen::Vector3d CameraModel::position() const { return -(T_cw_.linear().transpose() * T_cw_.translation()); }
 
-std::optional<Eigen::Vector2d> CameraModel::project(const Eigen::Vector3d& world) const {
+std::optional<Eigen::Vector2d> CameraModel::project_ideal(const Eigen::Vector3d& world) const {
   const Eigen::Vector3d c = T_cw_.linear() * world + T_cw_.translation();
   if (!(c.z() > 0.0)) return std::nullopt;
-  const Eigen::Vector2d d = distort_normalised(coefficients(k_), Eigen::Vector2d(c.x() / c.z(), c.y() / c.z()));
-  return Eigen::Vector2d(k_.fx * d.x() + k_.cx, k_.fy * d.y() + k_.cy);
+  return Eigen::Vector2d(k_.fx * c.x() / c.z() + k_.cx, k_.fy * c.y() / c.z() + k_.cy);
+}
+
+std::optional<Eigen::Vector2d> CameraModel::project(const Eigen::Vector3d& world) const {
+  const auto ideal = project_ideal(world);
+  if (!ideal) return std::nullopt;
+  return distort(*ideal);
 }
 
 Eigen::Vector2d CameraModel::distort(const Eigen::Vector2d& ideal_pixel) const {

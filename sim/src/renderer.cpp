@@ -167,9 +167,9 @@ struct Renderer::Canvas {
 
   // Floor-frame point to canvas coordinates (pixel centres at integers).
   std::optional<cv::Point2d> at(const Vector3d& p) const {
-    const auto px = r.camera_.project(p);
-    if (!px) return std::nullopt;
-    const Vector2d u = r.camera_.undistort(*px);
+    const auto ideal = r.camera_.project_ideal(p);
+    if (!ideal) return std::nullopt;
+    const Vector2d& u = *ideal;
     return cv::Point2d(s * (u.x() - r.canvas_origin_.x + 0.5) - 0.5, s * (u.y() - r.canvas_origin_.y + 0.5) - 0.5);
   }
 

@@ -426,3 +426,20 @@ TEST(CameraModelValidation, ConstructorRejectsAPoseThatIsNotARotation) {
   down.linear() = Eigen::Vector3d(1.0, -1.0, -1.0).asDiagonal();
   EXPECT_NO_THROW(CameraModel(k, down));
 }
+
+TEST(CameraModelIdeal, ProjectIsDistortOfProjectIdeal) {
+  OverheadRig rig;
+  rig.height = 2.0;
+  rig.tilt = deg(20.0);
+  rig.distortion = {-0.2, 0.05, 0.001, -0.002, 0.0};
+  const CameraModel cam = CameraModel::from_rig(rig);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int i = 0; i < 200; ++i) {
+    const Eigen::Vector3d p(u(rng), 0.5 + u(rng), 0.2 * (u(rng) + 1.0));
+    const auto ideal = cam.project_ideal(p), real = cam.project(p);
+    ASSERT_TRUE(ideal && real);
+    EXPECT_LT((cam.distort(*ideal) - *real).norm(), 1e-9);
+    EXPECT_LT((cam.undistort(*real) - *ideal).norm(), 1e-6);
+  }
+}

@@ -68,6 +68,8 @@ class CameraModel {
 
   // Step 1: floor-frame point to distorted pixel; nullopt if it is not in front of the camera.
   std::optional<Eigen::Vector2d> project(const Eigen::Vector3d& world) const;
+  // Step 1 without the lens distortion: the pixel of an ideal pinhole camera with the same K.
+  std::optional<Eigen::Vector2d> project_ideal(const Eigen::Vector3d& world) const;
   // Lens distortion alone: ideal (undistorted) pixel <-> distorted pixel, same K. undistort
   // iterates to convergence and returns NaN where the inverse does not converge (far outside
   // the image, beyond where the distortion polynomial folds over).
