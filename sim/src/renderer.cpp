@@ -16,6 +16,8 @@ namespace {
 
 constexpr int kShift = 4;  // fillPoly sub-pixel bits: 1/16 px
 constexpr double kOne = 1 << kShift;
+constexpr double kGainOne = 160.0;  // 8-bit gain that means 1
+constexpr int kNoiseMargin = 97;     // noise pool border: offsets per frame in [0, 97)^2
 
 cv::Scalar scalar(const Bgr& c, double gain = 1.0) {
   return {std::clamp(c[0] * gain, 0.0, 255.0), std::clamp(c[1] * gain, 0.0, 255.0), std::clamp(c[2] * gain, 0.0, 255.0)};
@@ -139,17 +141,23 @@ Renderer::Renderer(const calibration::CameraModel& camera, const RenderParams& p
     my -= canvas_origin_.y;
     cv::convertMaps(mx, my, map1_, map2_, CV_16SC2);
   }
-  // Gain: a left-to-right gradient times a radial vignetting.
-  gain_.create(k.height, k.width, CV_32FC3);
+  // Gain: a left-to-right gradient times a radial vignetting, in 8 bits with kGainOne = 1 (the
+  // gain stays within [0.6, 1.5]): multiplying 8-bit images is an order of magnitude faster than float.
+  gain_.create(k.height, k.width, CV_8UC3);
   const double cx = (k.width - 1) / 2.0, cy = (k.height - 1) / 2.0;
   const double r2max = cx * cx + cy * cy;
   for (int y = 0; y < k.height; ++y) {
     for (int x = 0; x < k.width; ++x) {
       const double grad = 1.0 + params_.light_gradient * (k.width > 1 ? x / double(k.width - 1) - 0.5 : 0.0);
       const double r2 = ((x - cx) * (x - cx) + (y - cy) * (y - cy)) / r2max;
-      const float g = static_cast<float>(grad * (1.0 - params_.vignetting * r2));
-      gain_.at<cv::Vec3f>(y, x) = {g, g, g};
+      const auto g = cv::saturate_cast<std::uint8_t>(kGainOne * grad * (1.0 - params_.vignetting * r2));
+      gain_.at<cv::Vec3b>(y, x) = {g, g, g};
     }
+  }
+  if (params_.noise_std > 0.0) {
+    noise_.create(k.height + kNoiseMargin, k.width + kNoiseMargin, CV_16SC3);
+    cv::RNG rng(params_.seed * 104729u + 3u);
+    rng.fill(noise_, cv::RNG::NORMAL, 0.0, params_.noise_std);
   }
 }
 
@@ -342,18 +350,14 @@ cv::Mat Renderer::render(const World& world, double t, std::span<const RobotStat
   } else {
     cv::remap(ideal, out, map1_, map2_, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
   }
-  if (params_.light_gradient > 0.0 || params_.vignetting > 0.0) {
-    cv::Mat f;
-    out.convertTo(f, CV_32FC3);
-    cv::multiply(f, gain_, f);
-    f.convertTo(out, CV_8UC3);
-  }
+  if (params_.light_gradient > 0.0 || params_.vignetting > 0.0) cv::multiply(out, gain_, out, 1.0 / kGainOne);
   if (params_.defocus_sigma > 0.0) cv::GaussianBlur(out, out, cv::Size(0, 0), params_.defocus_sigma);
   if (params_.noise_std > 0.0) {
+    // A window of the noise pool at an offset drawn for this frame: Gaussian per pixel, new in
+    // every frame at the cost of an addition (drawing 2.7 M normals took 12 ms a frame at 720p).
     cv::RNG rng(params_.seed * 1000003u + frame * 7919u + 1u);
-    cv::Mat noise(out.size(), CV_16SC3);
-    rng.fill(noise, cv::RNG::NORMAL, 0.0, params_.noise_std);
-    cv::add(out, noise, out, cv::noArray(), CV_8UC3);
+    const cv::Rect window(rng.uniform(0, kNoiseMargin), rng.uniform(0, kNoiseMargin), out.cols, out.rows);
+    cv::add(out, noise_(window), out, cv::noArray(), CV_8UC3);
   }
   if (params_.jpeg_quality > 0) {
     std::vector<uchar> buf;

@@ -10,7 +10,8 @@
 //      (robots moved back along their velocity, moving obstacles at their times): motion blur.
 //   3. Box-filtered down to the ideal image, then remapped through the lens distortion (the map is
 //      computed once from CameraModel::undistort), so that straight edges bend as the lens bends them.
-//   4. Lighting gradient and vignetting (one gain map), defocus blur, Gaussian noise, JPEG artefacts.
+//   4. Lighting gradient and vignetting (one gain map), defocus blur, Gaussian noise (a window of a
+//      pool drawn once, at an offset drawn per frame), JPEG artefacts.
 // Deterministic for (seed, frame index).
 #pragma once
 
@@ -83,7 +84,8 @@ class Renderer {
   cv::Point2d canvas_origin_;  // ideal pixel of canvas pixel (0, 0)'s centre, before supersampling
   cv::Size ideal_size_;
   cv::Mat map1_, map2_;        // output pixel -> ideal pixel (empty: no distortion)
-  cv::Mat gain_;               // CV_32FC3, lighting gradient x vignetting
+  cv::Mat gain_;               // CV_8UC3, lighting gradient x vignetting, 160 = 1
+  cv::Mat noise_;              // CV_16SC3 pool, larger than the image; a window of it per frame
   mutable std::vector<calibration::TagImage> tags_;
 };
 
