@@ -15,6 +15,7 @@
 #include "errors.hpp"
 #include "output.hpp"
 #include "smbc/calibration/tag_family.hpp"
+#include "smbc/control/angle.hpp"
 #include "smbc/sim/renderer.hpp"
 #include "smbc/sim/simulation.hpp"
 
@@ -46,11 +47,13 @@ cv::Size parse_size(const std::string& s) {
 // Frames go to a temporary file or folder beside the target and are renamed at the end.
 class FrameSink {
  public:
-  FrameSink(const fs::path& dir, const std::string& format, double fps, cv::Size size) : format_(format) {
+  // mp4: DIR/NAME.mp4; png: DIR/frames/frame_NNNNNN.png.
+  FrameSink(const fs::path& dir, const std::string& name, const std::string& format, double fps, cv::Size size)
+      : format_(format) {
     const std::string tag = ".tmp" + std::to_string(::getpid());
     if (format == "mp4") {
-      target_ = dir / "frames.mp4";
-      temp_ = dir / ("frames" + tag + ".mp4");
+      target_ = dir / (name + ".mp4");
+      temp_ = dir / (name + tag + ".mp4");
       // H.264 where OpenCV's FFmpeg has an encoder for it, else MPEG-4 part 2.
       for (const char* cc : {"avc1", "mp4v"}) {
         writer_.open(temp_.string(), cv::CAP_FFMPEG, cv::VideoWriter::fourcc(cc[0], cc[1], cc[2], cc[3]), fps, size);
@@ -95,6 +98,38 @@ class FrameSink {
   bool done_ = false;
 };
 
+// The robots and controller of a scenario, without its world: what a run on recorded or live
+// frames needs (the same keys as the scenario file, read by the same code).
+std::string robots_yaml(const sim::Scenario& sc) {
+  std::ostringstream y;
+  y << std::setprecision(10);
+  const auto& c = sc.controller;
+  y << "# Robots and controller of scenario '" << sc.name << "', written by smbc synth.\n";
+  y << "controller:\n  type: " << control::to_string(c.kind) << "\n  v_max: " << c.velocity.v_max
+    << "\n  accel: " << c.velocity.accel << "\n  goal_tolerance: " << c.goal_tolerance << "\n  k_att: " << c.dtg.k_att
+    << "\n  k_rep: " << c.k_rep << "\n  dtg_d_r: " << c.dtg.d_r << "\n  dtg_d_phi: " << c.dtg.d_phi
+    << "\n  oa_d_r: " << c.oa.d_r << "\n  oa_d_phi: " << c.oa.d_phi
+    << "\n  weight: " << (c.oa.weight == control::WeightShape::Linear ? "linear" : "cosine")
+    << "\n  side_hysteresis: " << c.oa.side_hysteresis << "\n  d_safe: " << c.oa.d_safe
+    << "\n  stop_margin: " << c.oa.stop_margin << "\n  gamma_max_deg: " << control::rad_to_deg(c.oa.gamma_max)
+    << "\n  goal_mask: " << (c.goal_mask ? "true" : "false") << "\n  obstacle_min_scale: " << c.velocity.obstacle_min_scale
+    << "\n  motion_d_r: " << c.motion.d_r << "\n  motion_d_phi: " << c.motion.d_phi << "\n  lookahead: " << c.motion.lookahead
+    << "\n  max_ref_error: " << c.motion.max_ref_error << "\n";
+  y << "robots:\n";
+  for (const auto& r : sc.robots) {
+    const auto& k = r.config;
+    const auto& t = r.look.tag;
+    y << "  - name: " << r.name << "\n    goal: {x: " << r.goal.x() << ", y: " << r.goal.y() << "}\n"
+      << "    robot: {axle_length: " << k.axle_length << ", wheel_radius: " << k.wheel_radius
+      << ", body_radius: " << k.body_radius << ", max_wheel_speed: " << k.max_wheel_speed
+      << ", max_wheel_accel: " << k.max_wheel_accel << "}\n"
+      << "    tag: {family: " << t.family << ", id: " << t.id << ", size: " << t.size << ", offset: [" << t.offset.x()
+      << ", " << t.offset.y() << "], yaw_deg: " << control::rad_to_deg(t.yaw) << "}\n"
+      << "    look: {height: " << r.look.height << "}\n";
+  }
+  return y.str();
+}
+
 void run_synth(const SynthOptions& o) {
   sim::Scenario sc = sim::load_scenario(o.scenario);
   if (!o.controller.empty()) {
@@ -113,7 +148,7 @@ void run_synth(const SynthOptions& o) {
   const fs::path dir(o.out);
   make_output_dir(dir);
   const cv::Size image(camera.intrinsics().width, camera.intrinsics().height);
-  FrameSink frames(dir, o.format, o.fps, image);
+  FrameSink frames(dir, sc.name, o.format, o.fps, image);
   AtomicFile gt(dir / "groundtruth.csv");
   gt.stream() << std::setprecision(10) << "frame,t,robot,tag_id,x,y,yaw,c0_u,c0_v,c1_u,c1_v,c2_u,c2_v,c3_u,c3_v\n";
 
@@ -160,8 +195,10 @@ void run_synth(const SynthOptions& o) {
     std::ifstream in(o.scenario, std::ios::binary);
     world.stream() << in.rdbuf();
   }
+  AtomicFile robots(dir / "robots.yaml");
+  robots.stream() << robots_yaml(sc);
   try {
-    AtomicFile::commit_all({&gt, &world});
+    AtomicFile::commit_all({&gt, &world, &robots});
   } catch (...) {
     fs::remove(cam_tmp);
     throw;

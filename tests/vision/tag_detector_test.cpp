@@ -8,6 +8,8 @@
 #include <filesystem>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/videoio.hpp>
+#include <sstream>
 #include <regex>
 
 #include "smbc/sim/renderer.hpp"
@@ -135,4 +137,38 @@ TEST(TagDetector, UpstreamPhotographs) {
     }
   }
   EXPECT_GE(checked, 40);
+}
+
+// The recorded sample (datasets/samples/doors, made by smbc synth): decoded from H.264, every
+// tenth frame, the robot's tag is found and its corners agree with groundtruth.csv.
+TEST(TagDetector, DoorsSampleVideoAgreesWithGroundTruth) {
+  const std::filesystem::path dir = std::filesystem::path(SMBC_SOURCE_DIR) / "datasets/samples/doors";
+  cv::VideoCapture video((dir / "doors.mp4").string(), cv::CAP_FFMPEG);
+  ASSERT_TRUE(video.isOpened());
+  std::ifstream gt(dir / "groundtruth.csv");
+  std::string line;
+  std::getline(gt, line);
+  vision::TagDetectorParams p;
+  p.quad_decimate = 1.0;
+  const vision::TagDetector detector(p);
+  std::vector<double> errors;
+  int frames = 0, checked = 0;
+  cv::Mat frame;
+  while (video.read(frame) && std::getline(gt, line)) {
+    ++frames;
+    if ((frames - 1) % 10 != 0) continue;
+    std::vector<double> v;
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');) v.push_back(std::stod(c));
+    ASSERT_EQ(v.size(), 15u);
+    const auto dets = detector.detect(frame);
+    const auto it = std::find_if(dets.begin(), dets.end(), [&](const auto& d) { return d.id == static_cast<int>(v[3]); });
+    ASSERT_NE(it, dets.end()) << "frame " << v[0];
+    for (int k = 0; k < 4; ++k) errors.push_back((it->corners[k] - Vector2d(v[7 + 2 * k], v[8 + 2 * k])).norm());
+    ++checked;
+  }
+  EXPECT_EQ(frames, 301);
+  EXPECT_EQ(checked, 31);
+  std::sort(errors.begin(), errors.end());
+  EXPECT_LT(errors[errors.size() / 2], 0.3);
 }

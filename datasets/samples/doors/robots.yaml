@@ -1,0 +1,29 @@
+# Robots and controller of scenario 'doors', written by smbc synth.
+controller:
+  type: smc
+  v_max: 0.3
+  accel: 0.5
+  goal_tolerance: 0.05
+  k_att: 1
+  k_rep: 0.2
+  dtg_d_r: 0
+  dtg_d_phi: 0
+  oa_d_r: 2
+  oa_d_phi: 2
+  weight: cosine
+  side_hysteresis: 0.26
+  d_safe: 0.4
+  stop_margin: 0.05
+  gamma_max_deg: 60
+  goal_mask: true
+  obstacle_min_scale: 1
+  motion_d_r: 8
+  motion_d_phi: 4
+  lookahead: 0.2
+  max_ref_error: 0.1
+robots:
+  - name: agent
+    goal: {x: 5.5, y: 2}
+    robot: {axle_length: 0.2, wheel_radius: 0.03, body_radius: 0.1, max_wheel_speed: 0.4, max_wheel_accel: 2}
+    tag: {family: tag36h11, id: 0, size: 0.08, offset: [0, 0], yaw_deg: 0}
+    look: {height: 0.08}
