@@ -148,26 +148,21 @@ double distance_to_occupied(const OccupancyGrid& grid, Vec2 p, double search_rad
     const double gy2 = gap_y * gap_y;
     if (gy2 > best2) return false;
     const std::uint8_t* cells = grid.cells.data() + static_cast<std::size_t>(row) * w;
-    for (int c = col0; c <= col_hi; ++c) {
-      const double gap_x = gap(c, gx);
-      const double d2 = gap_x * gap_x + gy2;
-      if (d2 > best2) break;
-      if (cells[c] != 0) {
-        best2 = d2;
-        found = true;
-        break;
+    // Outward from col0 in one direction: the first occupied cell is the nearest of the row there.
+    auto scan = [&](int from, int to, int step) {
+      for (int c = from; c != to + step; c += step) {
+        const double gap_x = gap(c, gx);
+        const double d2 = gap_x * gap_x + gy2;
+        if (d2 > best2) return;
+        if (cells[c] != 0) {
+          best2 = d2;
+          found = true;
+          return;
+        }
       }
-    }
-    for (int c = col0 - 1; c >= col_lo; --c) {
-      const double gap_x = gap(c, gx);
-      const double d2 = gap_x * gap_x + gy2;
-      if (d2 > best2) break;
-      if (cells[c] != 0) {
-        best2 = d2;
-        found = true;
-        break;
-      }
-    }
+    };
+    if (col0 <= col_hi) scan(col0, col_hi, +1);
+    if (col0 - 1 >= col_lo) scan(col0 - 1, col_lo, -1);
     return true;
   };
 
