@@ -157,7 +157,7 @@ std::string mat_size(const cv::Mat& m) { return std::to_string(m.rows) + "x" + s
 
 }  // namespace
 
-CameraModel load_camera_yaml(const fs::path& file) {
+CalibrationFile load_calibration_yaml(const fs::path& file) {
   const std::string text = read_text(file);
   cv::FileStorage store;
   try {
@@ -185,11 +185,15 @@ CameraModel load_camera_yaml(const fs::path& file) {
   for (int i = 0; i < count; ++i) dist[static_cast<std::size_t>(i)] = Dm.at<double>(Dm.rows == 1 ? 0 : i, Dm.rows == 1 ? i : 0);
   const DistortionModel model = count == 8 ? DistortionModel::Rational : DistortionModel::PlumbBob;
 
+  CalibrationFile out;
   if (const cv::FileNode e = store["avg_reprojection_error"]; !e.empty() && !e.isNone()) {
     if (!e.isReal() && !e.isInt()) fail(file, "avg_reprojection_error", "must be a number");
+    out.avg_reprojection_error = static_cast<double>(e);
   }
 
-  const Intrinsics k = make_intrinsics(file, width, height, K, dist, model, "distortion_coefficients");
+  out.intrinsics = make_intrinsics(file, width, height, K, dist, model, "distortion_coefficients");
+  const bool has_r = !store["camera_from_world_rotation"].empty(), has_t = !store["camera_from_world_translation"].empty();
+  if (!has_r && !has_t) return out;  // intrinsics only: the floor pose is not calibrated yet
 
   const cv::Mat Rm = cv_matrix(store, file, "camera_from_world_rotation", "3x3");
   if (Rm.rows != 3 || Rm.cols != 3) fail(file, "camera_from_world_rotation", "must be a 3x3 matrix, got " + mat_size(Rm));
@@ -212,21 +216,38 @@ CameraModel load_camera_yaml(const fs::path& file) {
   for (int i = 0; i < 3; ++i) T.translation()(i) = tm.at<double>(tm.rows == 1 ? 0 : i, tm.rows == 1 ? i : 0);
 
   try {
-    return CameraModel(k, T);
+    CameraModel(out.intrinsics, T);  // validates the pose
   } catch (const std::invalid_argument& e) {
     fail_file(file, e.what());
   }
+  out.camera_from_world = T;
+  return out;
+}
+
+CameraModel load_camera_yaml(const fs::path& file) {
+  const CalibrationFile c = load_calibration_yaml(file);
+  if (!c.camera_from_world)
+    fail(file, "camera_from_world_rotation", "missing: the file has intrinsics only (run smbc calibrate floor)");
+  return CameraModel(c.intrinsics, *c.camera_from_world);
 }
 
 void save_camera_yaml(const CameraModel& camera, const fs::path& file, double avg_reprojection_error) {
-  const Intrinsics& k = camera.intrinsics();
+  save_calibration_yaml({camera.intrinsics(), camera.camera_from_world(), avg_reprojection_error}, file);
+}
+
+void save_calibration_yaml(const CalibrationFile& c, const fs::path& file) {
+  const Intrinsics& k = c.intrinsics;
+  validate(k);
+  const double avg_reprojection_error = c.avg_reprojection_error;
   const cv::Mat K = (cv::Mat_<double>(3, 3) << k.fx, 0.0, k.cx, 0.0, k.fy, k.cy, 0.0, 0.0, 1.0);
   const cv::Mat D = cv::Mat(k.distortion, true).reshape(1, 1);  // 1xN
   cv::Mat R(3, 3, CV_64F), t(3, 1, CV_64F);
-  const Eigen::Isometry3d& T = camera.camera_from_world();
-  for (int r = 0; r < 3; ++r) {
-    for (int c = 0; c < 3; ++c) R.at<double>(r, c) = T.linear()(r, c);
-    t.at<double>(r, 0) = T.translation()(r);
+  if (c.camera_from_world) {
+    const Eigen::Isometry3d& T = *c.camera_from_world;
+    for (int r = 0; r < 3; ++r) {
+      for (int col = 0; col < 3; ++col) R.at<double>(r, col) = T.linear()(r, col);
+      t.at<double>(r, 0) = T.translation()(r);
+    }
   }
 
   std::string text;
@@ -239,9 +260,11 @@ void save_camera_yaml(const CameraModel& camera, const fs::path& file, double av
                                                            : "plumb_bob: k1 k2 p1 p2 k3");
     out << "distortion_coefficients" << D;
     if (avg_reprojection_error >= 0.0) out << "avg_reprojection_error" << avg_reprojection_error;
-    out.writeComment("floor pose: X_camera = R X_floor + t (floor: REP-103, z up; camera: OpenCV, z forward), m");
-    out << "camera_from_world_rotation" << R;
-    out << "camera_from_world_translation" << t;
+    if (c.camera_from_world) {
+      out.writeComment("floor pose: X_camera = R X_floor + t (floor: REP-103, z up; camera: OpenCV, z forward), m");
+      out << "camera_from_world_rotation" << R;
+      out << "camera_from_world_translation" << t;
+    }
     text = out.releaseAndGetString();
   } catch (const cv::Exception& e) {
     fail_file(file, "cannot write calibration file: " + e.err);

@@ -345,3 +345,24 @@ TEST_F(CameraFiles, SavingToAMissingFolderFailsWithTheFileName) {
             0u);
   EXPECT_FALSE(fs::exists(file));
 }
+
+TEST_F(CameraFiles, IntrinsicsOnlyFilesLoadAsCalibrationButNotAsCamera) {
+  const CameraModel camera = example_camera(DistortionModel::PlumbBob);
+  const fs::path file = temp("intrinsics.yaml");
+  save_calibration_yaml({camera.intrinsics(), std::nullopt, 0.3}, file);
+  EXPECT_EQ(read(file).find("camera_from_world"), std::string::npos);
+  const CalibrationFile c = load_calibration_yaml(file);
+  EXPECT_FALSE(c.camera_from_world.has_value());
+  EXPECT_DOUBLE_EQ(c.avg_reprojection_error, 0.3);
+  EXPECT_DOUBLE_EQ(c.intrinsics.fx, camera.intrinsics().fx);
+  try {
+    load_camera_yaml(file);
+    FAIL() << "a file without the floor pose loaded as a camera";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("camera_from_world_rotation"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(file.string()), std::string::npos) << e.what();
+  }
+  // With the pose, both read the same file.
+  save_camera_yaml(camera, file);
+  EXPECT_TRUE(load_calibration_yaml(file).camera_from_world.has_value());
+}

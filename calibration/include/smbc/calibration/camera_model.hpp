@@ -88,7 +88,16 @@ class CameraModel {
 // (image_width, image_height, camera_matrix, distortion_coefficients, avg_reprojection_error)
 // plus ours for the floor pose: camera_from_world_rotation (3x3), camera_from_world_translation
 // (3x1, m). Errors throw std::runtime_error naming the file and the key.
-CameraModel load_camera_yaml(const std::filesystem::path& file);
+CameraModel load_camera_yaml(const std::filesystem::path& file);  // the floor pose is required
+
+// The same file where the floor pose may be missing (after `smbc calibrate intrinsics`).
+struct CalibrationFile {
+  Intrinsics intrinsics;
+  std::optional<Eigen::Isometry3d> camera_from_world;
+  double avg_reprojection_error = -1.0;  // px; < 0: unknown
+};
+CalibrationFile load_calibration_yaml(const std::filesystem::path& file);
+void save_calibration_yaml(const CalibrationFile& calibration, const std::filesystem::path& file);
 void save_camera_yaml(const CameraModel& camera, const std::filesystem::path& file,
                       double avg_reprojection_error = -1.0);  // < 0: not written
 
