@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "errors.hpp"
+#include "calibrate_command.hpp"
 #include "sim_command.hpp"
 #include "synth_command.hpp"
 #include "smbc/sim/yaml_reader.hpp"
@@ -13,6 +14,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   smbc::apps::add_sim_command(app);
   smbc::apps::add_synth_commands(app);
+  smbc::apps::add_calibrate_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {

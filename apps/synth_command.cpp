@@ -11,6 +11,7 @@
 #include <regex>
 #include <sstream>
 #include <unistd.h>
+#include <yaml-cpp/yaml.h>
 
 #include "errors.hpp"
 #include "output.hpp"
@@ -98,6 +99,35 @@ class FrameSink {
   bool done_ = false;
 };
 
+// A scenario name as a file name inside the output folder: letters, digits, '-', '_' and inner
+// dots only ("../x" becomes "___x").
+std::string file_name_of(const std::string& name) {
+  std::string f;
+  for (char c : name) f += (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.') ? c : '_';
+  if (f.empty()) f = "frames";
+  if (f.front() == '.') f.front() = '_';
+  return f;
+}
+
+// The scenario file again, with the files it names (maps, floor_tags, camera.file) made relative
+// to the output folder, so that the copy beside the frames still loads.
+std::string relocated_scenario(const fs::path& file, const fs::path& out_dir) {
+  YAML::Node root = YAML::LoadFile(file.string());
+  const fs::path from = fs::absolute(file).parent_path(), to = fs::absolute(out_dir);
+  auto absolute = [&](YAML::Node n) {
+    if (n && n.IsScalar() && fs::path(n.Scalar()).is_relative())
+      n = (from / n.Scalar()).lexically_normal().lexically_relative(to.lexically_normal()).string();
+  };
+  if (root["maps"] && root["maps"].IsSequence())
+    for (std::size_t i = 0; i < root["maps"].size(); ++i) absolute(root["maps"][i]);
+  absolute(root["floor_tags"]);
+  if (root["camera"] && root["camera"].IsMap()) absolute(root["camera"]["file"]);
+  YAML::Emitter out;
+  out << root;
+  return "# " + file.filename().string() + " as smbc synth ran it; its file names are relative to this folder\n" +
+         out.c_str() + "\n";
+}
+
 // The robots and controller of a scenario, without its world: what a run on recorded or live
 // frames needs (the same keys as the scenario file, read by the same code).
 std::string robots_yaml(const sim::Scenario& sc) {
@@ -148,7 +178,7 @@ void run_synth(const SynthOptions& o) {
   const fs::path dir(o.out);
   make_output_dir(dir);
   const cv::Size image(camera.intrinsics().width, camera.intrinsics().height);
-  FrameSink frames(dir, sc.name, o.format, o.fps, image);
+  FrameSink frames(dir, file_name_of(sc.name), o.format, o.fps, image);
   AtomicFile gt(dir / "groundtruth.csv");
   gt.stream() << std::setprecision(10) << "frame,t,robot,tag_id,x,y,yaw,c0_u,c0_v,c1_u,c1_v,c2_u,c2_v,c3_u,c3_v\n";
 
@@ -191,10 +221,7 @@ void run_synth(const SynthOptions& o) {
   const fs::path cam_tmp = dir / (".camera.tmp" + std::to_string(::getpid()) + ".yaml");
   calibration::save_camera_yaml(camera, cam_tmp);
   AtomicFile world(dir / "scenario.yaml");
-  {
-    std::ifstream in(o.scenario, std::ios::binary);
-    world.stream() << in.rdbuf();
-  }
+  world.stream() << relocated_scenario(o.scenario, dir);
   AtomicFile robots(dir / "robots.yaml");
   robots.stream() << robots_yaml(sc);
   try {

@@ -10,6 +10,7 @@
 #include <tagStandard41h12.h>
 #include <tagStandard52h13.h>
 
+#include <cmath>
 #include <memory>
 #include <stdexcept>
 
@@ -76,6 +77,17 @@ TagImage tag_image(const std::string& family, int id) {
     for (int c = 0; c < img->width; ++c) t.cells[static_cast<std::size_t>(r * img->width + c)] = img->buf[r * img->stride + c];
   image_u8_destroy(img);
   return t;
+}
+
+std::array<Eigen::Vector3d, 4> tag_corners(const Eigen::Vector2d& centre, double up_yaw, double size, double z) {
+  const Eigen::Vector2d up(std::cos(up_yaw), std::sin(up_yaw));
+  const Eigen::Vector2d right(std::sin(up_yaw), -std::cos(up_yaw));
+  const double h = size / 2.0;
+  auto at = [&](double r, double u) {
+    const Eigen::Vector2d p = centre + h * (r * right + u * up);
+    return Eigen::Vector3d(p.x(), p.y(), z);
+  };
+  return {at(-1, -1), at(1, -1), at(1, 1), at(-1, 1)};
 }
 
 }  // namespace smbc::calibration

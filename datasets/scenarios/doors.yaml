@@ -22,6 +22,7 @@ controller: {type: smc, v_max: 0.3}
 # The overhead camera of `smbc synth`: 2.6 m over the arena's centre with a wide, barrel-distorted lens.
 camera: {height: 2.6, tilt_deg: 0, hfov_deg: 100, width: 1280, height_px: 720, distortion: [-0.08, 0.01, 0, 0, 0]}
 render: {noise_std: 2.0, light_gradient: 0.15, vignetting: 0.2}
+floor_tags: ../calibration/floor.yaml   # drawn on the floor, for calibrating the floor pose
 robots:
   - name: agent
     start: {x: 0.5, y: 2.0, yaw_deg: 0}

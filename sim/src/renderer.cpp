@@ -89,12 +89,9 @@ TagFrame tag_frame(const RobotState& r, int total_width, int width_at_border) {
 
 }  // namespace
 
-std::array<Vector3d, 4> tag_corners(const RobotState& robot, int width_at_border) {
-  // The corners do not depend on total_width: use width_at_border for both.
-  const TagFrame f = tag_frame(robot, width_at_border, width_at_border);
-  const double w = width_at_border;
-  // libapriltag: p[0..3] at tag coordinates (-1, 1), (1, 1), (1, -1), (-1, -1), y down the pattern.
-  return {f.at(0, w), f.at(w, w), f.at(w, 0), f.at(0, 0)};
+std::array<Vector3d, 4> tag_corners(const RobotState& robot) {
+  const TagFrame f = tag_frame(robot, 1, 1);
+  return calibration::tag_corners(f.centre, robot.pose.yaw + robot.look.tag.yaw, robot.look.tag.size, f.z);
 }
 
 void validate_tag_fits(const RobotLook& look, double body_radius, const std::string& what) {
@@ -212,8 +209,8 @@ struct Renderer::Canvas {
     fill(top, scalar(colour));
   }
 
-  void tag_on(const RobotState& robot, const calibration::TagImage& t) const {
-    const TagFrame f = tag_frame(robot, t.total_width, t.width_at_border);
+  // A tag lying on the plane of `f`: a white quiet square one cell wide, then the pattern.
+  void tag(const TagFrame& f, const calibration::TagImage& t) const {
     const int w = t.total_width;
     fill({f.at(-1, w + 1), f.at(w + 1, w + 1), f.at(w + 1, -1), f.at(-1, -1)}, cv::Scalar(255, 255, 255));
     // Texture of the pattern at about one texel per canvas pixel, mapped by the plane's homography.
@@ -261,6 +258,19 @@ void Renderer::draw_scene(cv::Mat& img, const World& world, double t, std::span<
       for (const auto& p : outline(Box{c, {w, h}, yaw})) pts.emplace_back(p.x(), p.y(), 0.0);
       cv_.fill(pts, scalar(colours[i % 4]));
     }
+  }
+
+  // Tags laid on the floor (for calibrating the floor pose).
+  for (const auto& ft : world.floor_tags.tags) {
+    const calibration::TagImage& t = tag(TagSpec{world.floor_tags.family, ft.id, ft.size, {}, 0.0});
+    TagFrame f;
+    f.centre = ft.centre;
+    f.up = Vector2d(std::cos(ft.yaw), std::sin(ft.yaw));
+    f.right = Vector2d(std::sin(ft.yaw), -std::cos(ft.yaw));
+    f.cell = ft.size / t.width_at_border;
+    f.width = t.total_width;
+    f.z = 0.0;
+    cv_.tag(f, t);
   }
 
   // Everything that stands up, far to near.
@@ -315,7 +325,10 @@ void Renderer::draw_scene(cv::Mat& img, const World& world, double t, std::span<
   std::sort(items.begin(), items.end(), [](const Item& x, const Item& y) { return x.key > y.key; });
   for (const Item& it : items) {
     cv_.prism(it.outline, it.height, it.colour, cam);
-    if (it.robot) cv_.tag_on(*it.robot, tag(it.robot->look.tag));
+    if (it.robot) {
+      const calibration::TagImage& t = tag(it.robot->look.tag);
+      cv_.tag(tag_frame(*it.robot, t.total_width, t.width_at_border), t);
+    }
   }
 }
 
@@ -368,7 +381,7 @@ cv::Mat Renderer::render(const World& world, double t, std::span<const RobotStat
 }
 
 std::array<Vector2d, 4> Renderer::tag_corners_px(const RobotState& robot) const {
-  const auto world = tag_corners(robot, tag(robot.look.tag).width_at_border);
+  const auto world = tag_corners(robot);
   std::array<Vector2d, 4> px;
   for (int i = 0; i < 4; ++i) {
     const auto p = camera_.project(world[i]);

@@ -4,6 +4,7 @@
 #include <fstream>
 
 #include "smbc/control/angle.hpp"
+#include "smbc/calibration/tag_family.hpp"
 #include "smbc/sim/grid_map.hpp"
 
 namespace smbc::sim {
@@ -116,6 +117,16 @@ void read_world(MapReader& top, World& w, const std::filesystem::path& dir) {
       }
       r.done();
       w.moving.push_back(std::move(m));
+    }
+  }
+  if (YAML::Node ft = top.optional_node("floor_tags")) {
+    if (!ft.IsScalar()) config_fail(file, "floor_tags", "must name a floor tag file (floor.yaml)");
+    const std::filesystem::path p = dir / ft.Scalar();
+    try {
+      w.floor_tags = calibration::load_floor_tags(p);
+      calibration::tag_family_size(w.floor_tags.family);
+    } catch (const std::exception& e) {
+      config_fail(file, "floor_tags", e.what());
     }
   }
   if (YAML::Node maps = top.optional_node("maps")) {

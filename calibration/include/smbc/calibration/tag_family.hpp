@@ -4,6 +4,8 @@
 // for tag36h11 the black border (8 of its 10 cells; the outermost ring is white).
 #pragma once
 
+#include <Eigen/Core>
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -32,6 +34,11 @@ TagImage tag_image(const std::string& family, int id);
 
 // Number of codes in a family; throws like tag_image.
 int tag_family_size(const std::string& family);
+
+// The corners of a tag lying flat at height z (m), centred at `centre`, its top row facing the
+// floor direction `up_yaw` (rad), `size` the edge at width_at_border: in libapriltag's order, the
+// pattern's bottom-left, bottom-right, top-right, top-left (counter-clockwise seen from above).
+std::array<Eigen::Vector3d, 4> tag_corners(const Eigen::Vector2d& centre, double up_yaw, double size, double z);
 
 // libapriltag's family object (for the detector), freed by the family's own destroy function.
 using AprilTagFamilyPtr = std::unique_ptr<apriltag_family, void (*)(apriltag_family*)>;

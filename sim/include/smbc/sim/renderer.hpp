@@ -55,10 +55,9 @@ struct RobotState {
   RobotLook look;
 };
 
-// The tag's four corners in the floor frame, in libapriltag's order (the tag's bottom-left,
-// bottom-right, top-right, top-left, "top" being the side of its first row, which faces
-// TagSpec::yaw from the robot's heading), at the height of the robot's top.
-std::array<Eigen::Vector3d, 4> tag_corners(const RobotState& robot, int width_at_border);
+// The tag's four corners in the floor frame (calibration::tag_corners: libapriltag's order; the
+// pattern's top row faces TagSpec::yaw from the robot's heading), at the height of the robot's top.
+std::array<Eigen::Vector3d, 4> tag_corners(const RobotState& robot);
 
 // Throws std::invalid_argument when the tag with its quiet border does not fit on the body disc.
 void validate_tag_fits(const RobotLook& look, double body_radius, const std::string& what);

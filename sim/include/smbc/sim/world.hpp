@@ -15,6 +15,7 @@
 #include <span>
 #include <vector>
 
+#include "smbc/calibration/floor_pose.hpp"
 #include "smbc/control/grid.hpp"
 #include "smbc/sim/appearance.hpp"
 #include "smbc/sim/geometry.hpp"
@@ -36,6 +37,7 @@ struct World {
   std::vector<ObstacleLook> obstacle_looks;     // per static obstacle
   std::vector<ObstacleLook> moving_looks;       // per moving obstacle
   std::vector<ObstacleLook> grid_looks;         // per grid (every occupied cell is a block)
+  calibration::FloorTags floor_tags;            // drawn flat on the floor; not obstacles
 };
 
 // Grid cells farther than this from a point do not count for clearance (m): a clearance above

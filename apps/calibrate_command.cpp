@@ -1,0 +1,354 @@
+#include "calibrate_command.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <iostream>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+
+#include "errors.hpp"
+#include "output.hpp"
+#include "smbc/calibration/floor_pose.hpp"
+#include "smbc/calibration/intrinsics.hpp"
+#include "smbc/calibration/tag_family.hpp"
+#include "smbc/vision/tag_detector.hpp"
+
+namespace smbc::apps {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Source {
+  std::string images, video, image;
+  int camera = -1;
+};
+
+bool is_image(const fs::path& p) {
+  std::string e = p.extension().string();
+  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return e == ".png" || e == ".jpg" || e == ".jpeg" || e == ".bmp" || e == ".tif" || e == ".tiff" || e == ".pgm";
+}
+
+cv::Mat read_image(const fs::path& p, const char* arg) {
+  if (!fs::is_regular_file(p)) throw UsageError(std::string("argument ") + arg + ": no such file '" + p.string() + "'");
+  cv::Mat img = cv::imread(p.string(), cv::IMREAD_COLOR);
+  if (img.empty()) throw UsageError(std::string("argument ") + arg + ": '" + p.string() + "' is not a readable image");
+  return img;
+}
+
+// One frame from a V4L2 camera (the first frames are dropped: auto exposure settles).
+cv::Mat grab(int camera) {
+  cv::VideoCapture cap(camera, cv::CAP_V4L2);
+  if (!cap.isOpened()) throw UsageError("argument --camera: cannot open /dev/video" + std::to_string(camera));
+  cv::Mat f;
+  for (int i = 0; i < 10; ++i) cap.read(f);
+  if (f.empty()) throw std::runtime_error("camera " + std::to_string(camera) + " gave no frame");
+  return f;
+}
+
+// ---- intrinsics ------------------------------------------------------------------------------
+
+struct IntrinsicsOptions {
+  Source src;
+  std::string board, out, model = "plumb_bob", report;
+  int every = 15;  // video: one frame in `every`
+  int views = 20;  // camera: views to collect
+};
+
+void run_intrinsics(const IntrinsicsOptions& o) {
+  const int sources = !o.src.images.empty() + !o.src.video.empty() + (o.src.camera >= 0);
+  if (sources != 1) throw UsageError("give exactly one of --images, --video, --camera");
+  calibration::BoardSpec board;
+  try {
+    board = calibration::parse_board(o.board);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(std::string("argument --board: ") + e.what());
+  }
+  calibration::IntrinsicsParams params;
+  if (o.model == "plumb_bob") {
+    params.model = calibration::DistortionModel::PlumbBob;
+  } else if (o.model == "rational") {
+    params.model = calibration::DistortionModel::Rational;
+  } else {
+    throw UsageError("argument --model: must be plumb_bob or rational, got '" + o.model +
+                     "' (fisheye lenses are not supported yet)");
+  }
+
+  std::vector<calibration::BoardView> views;
+  std::vector<std::string> missed;
+  cv::Size size;
+  cv::Mat first;
+  auto add = [&](const cv::Mat& img, const std::string& name) {
+    if (size.area() == 0) {
+      size = img.size();
+      first = img.clone();
+    } else if (img.size() != size) {
+      throw UsageError("images of different sizes: '" + name + "' is " + std::to_string(img.cols) + "x" +
+                       std::to_string(img.rows) + ", the first was " + std::to_string(size.width) + "x" +
+                       std::to_string(size.height));
+    }
+    calibration::BoardView v;
+    if (calibration::detect_board(img, board, v)) {
+      v.name = name;
+      views.push_back(std::move(v));
+    } else {
+      missed.push_back(name);
+    }
+  };
+  if (!o.src.images.empty()) {
+    if (!fs::is_directory(o.src.images)) throw UsageError("argument --images: no such folder '" + o.src.images + "'");
+    std::vector<fs::path> files;
+    for (const auto& e : fs::directory_iterator(o.src.images))
+      if (e.is_regular_file() && is_image(e.path())) files.push_back(e.path());
+    std::sort(files.begin(), files.end());
+    if (files.empty()) throw UsageError("argument --images: no images in '" + o.src.images + "'");
+    for (const auto& f : files) {
+      const cv::Mat img = cv::imread(f.string(), cv::IMREAD_COLOR);
+      if (img.empty()) throw UsageError("argument --images: '" + f.string() + "' is not a readable image");
+      add(img, f.filename().string());
+    }
+  } else if (!o.src.video.empty()) {
+    if (!fs::is_regular_file(o.src.video)) throw UsageError("argument --video: no such file '" + o.src.video + "'");
+    cv::VideoCapture cap(o.src.video, cv::CAP_FFMPEG);
+    if (!cap.isOpened()) throw UsageError("argument --video: cannot decode '" + o.src.video + "'");
+    cv::Mat f;
+    for (int i = 0; cap.read(f); ++i)
+      if (i % std::max(1, o.every) == 0) add(f, "frame " + std::to_string(i));
+  } else {
+    // A live camera: keep a view when the board is seen and has moved since the last kept view
+    // (new coverage), and is still (no motion blur) over two frames.
+    cv::VideoCapture cap(o.src.camera, cv::CAP_V4L2);
+    if (!cap.isOpened()) throw UsageError("argument --camera: cannot open /dev/video" + std::to_string(o.src.camera));
+    cv::Mat f;
+    std::vector<cv::Point2f> last_kept, previous;
+    for (int i = 0; static_cast<int>(views.size()) < o.views && i < 30 * 600 && cap.read(f); ++i) {
+      calibration::BoardView v;
+      if (!calibration::detect_board(f, board, v)) {
+        previous.clear();
+        continue;
+      }
+      auto mean_shift = [](const std::vector<cv::Point2f>& a, const std::vector<cv::Point2f>& b) {
+        if (a.size() != b.size() || a.empty()) return 1e9;
+        double s = 0;
+        for (std::size_t k = 0; k < a.size(); ++k) s += cv::norm(a[k] - b[k]);
+        return s / a.size();
+      };
+      const bool still = mean_shift(v.image_points, previous) < 1.0;
+      const bool fresh = mean_shift(v.image_points, last_kept) > 0.05 * f.cols;
+      previous = v.image_points;
+      if (still && fresh) {
+        v.name = "frame " + std::to_string(i);
+        last_kept = v.image_points;
+        if (size.area() == 0) {
+          size = f.size();
+          first = f.clone();
+        }
+        views.push_back(std::move(v));
+        std::cerr << "view " << views.size() << "/" << o.views << " captured\n";
+      }
+    }
+  }
+  if (views.empty()) throw UsageError("the board (" + o.board + ") was found in no view");
+
+  calibration::IntrinsicsResult r;
+  try {
+    r = calibration::calibrate_intrinsics(views, size, params);
+  } catch (const std::exception& e) {  // too few views, inconsistent views: the input's fault
+    throw UsageError(e.what());
+  }
+  calibration::save_calibration_yaml({r.intrinsics, std::nullopt, r.rms}, o.out);
+
+  std::ostringstream rep;
+  rep << std::fixed << std::setprecision(4);
+  rep << "views: " << views.size() << " with the board, " << missed.size() << " without";
+  if (!missed.empty()) {
+    rep << " (";
+    for (std::size_t i = 0; i < missed.size(); ++i) rep << (i ? ", " : "") << missed[i];
+    rep << ")";
+  }
+  rep << "\nused: " << r.used.size() << ", dropped for their error: " << r.dropped.size();
+  for (const auto& d : r.dropped) rep << "\n  dropped " << d;
+  rep << "\nRMS reprojection error: " << r.rms << " px\n";
+  const auto& k = r.intrinsics;
+  rep << "fx " << k.fx << " +- " << r.std_fx << "  fy " << k.fy << " +- " << r.std_fy << "  cx " << k.cx << " +- "
+      << r.std_cx << "  cy " << k.cy << " +- " << r.std_cy << " (px, 1 sigma)\ndistortion:";
+  for (std::size_t i = 0; i < k.distortion.size(); ++i)
+    rep << " " << k.distortion[i] << (i < r.std_distortion.size() ? " +- " + std::to_string(r.std_distortion[i]) : "");
+  rep << "\nper view (px):";
+  for (std::size_t i = 0; i < r.used.size(); ++i) rep << "\n  " << r.used[i] << " " << r.view_errors[i];
+  if (r.used.size() < 10) rep << "\nwarning: fewer than 10 views; the standard deviations above say how far to trust it";
+  rep << "\nwrote " << o.out << "\n";
+  std::cout << rep.str();
+  if (!o.report.empty()) {
+    make_output_dir(o.report);
+    AtomicFile txt(fs::path(o.report) / "report.txt");
+    txt.stream() << rep.str();
+    std::vector<uchar> cov, und;
+    cv::imencode(".png", calibration::coverage_image(views, size), cov);
+    cv::imencode(".png", calibration::undistortion_preview(first, r), und);
+    AtomicFile c(fs::path(o.report) / "coverage.png"), u(fs::path(o.report) / "undistorted.png");
+    c.stream().write(reinterpret_cast<const char*>(cov.data()), static_cast<std::streamsize>(cov.size()));
+    u.stream().write(reinterpret_cast<const char*>(und.data()), static_cast<std::streamsize>(und.size()));
+    AtomicFile::commit_all({&txt, &c, &u});
+  }
+}
+
+// ---- floor and check -------------------------------------------------------------------------
+
+struct FloorOptions {
+  Source src;
+  std::string calib, floor_tags, points, out;
+  double tolerance_mm = 5.0;
+};
+
+calibration::CalibrationFile read_calibration(const std::string& file) {
+  try {
+    return calibration::load_calibration_yaml(file);
+  } catch (const std::runtime_error& e) {
+    throw UsageError(e.what());
+  }
+}
+
+cv::Mat floor_image(const Source& s) {
+  if (!s.image.empty() == (s.camera >= 0)) throw UsageError("give exactly one of --image, --camera");
+  return s.camera >= 0 ? grab(s.camera) : read_image(s.image, "--image");
+}
+
+// Correspondences from the floor tags seen in the image; names the listed tags not seen.
+std::vector<calibration::FloorCorrespondence> from_floor_tags(const cv::Mat& img, const std::string& file,
+                                                              std::vector<int>& missing) {
+  calibration::FloorTags tags;
+  try {
+    tags = calibration::load_floor_tags(file);
+  } catch (const std::runtime_error& e) {
+    throw UsageError(e.what());
+  }
+  vision::TagDetectorParams p;
+  p.family = tags.family;
+  p.quad_decimate = 1.0;
+  std::vector<vision::TagDetection> dets;
+  try {
+    dets = vision::TagDetector(p).detect(img);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(file + ": " + e.what());
+  }
+  std::vector<calibration::FloorCorrespondence> out;
+  for (const auto& t : tags.tags) {
+    const auto d = std::find_if(dets.begin(), dets.end(), [&](const auto& x) { return x.id == t.id; });
+    if (d == dets.end()) {
+      missing.push_back(t.id);
+      continue;
+    }
+    const auto c = calibration::tag_corners(t.centre, t.yaw, t.size, 0.0);
+    for (int k = 0; k < 4; ++k) out.push_back({d->corners[k], c[k]});
+  }
+  if (out.empty()) throw UsageError("none of the floor tags listed in " + file + " was seen in the image");
+  return out;
+}
+
+std::string ids(const std::vector<int>& v) {
+  std::string s;
+  for (int i : v) s += (s.empty() ? "" : ", ") + std::to_string(i);
+  return s;
+}
+
+void run_floor(const FloorOptions& o) {
+  const calibration::CalibrationFile cal = read_calibration(o.calib);
+  if (o.floor_tags.empty() == o.points.empty()) throw UsageError("give exactly one of --floor-tags, --points");
+  std::vector<calibration::FloorCorrespondence> pts;
+  std::vector<int> missing;
+  if (!o.points.empty()) {
+    try {
+      pts = calibration::load_point_pairs(o.points);
+    } catch (const std::runtime_error& e) {
+      throw UsageError(e.what());
+    }
+  } else {
+    const cv::Mat img = floor_image(o.src);
+    if (img.cols != cal.intrinsics.width || img.rows != cal.intrinsics.height)
+      throw UsageError("the image is " + std::to_string(img.cols) + "x" + std::to_string(img.rows) + " but " + o.calib +
+                       " is for " + std::to_string(cal.intrinsics.width) + "x" + std::to_string(cal.intrinsics.height));
+    pts = from_floor_tags(img, o.floor_tags, missing);
+  }
+  calibration::FloorFit fit;
+  try {
+    fit = calibration::solve_floor_pose(cal.intrinsics, pts);
+  } catch (const std::runtime_error& e) {
+    throw UsageError(e.what());
+  }
+  calibration::save_calibration_yaml({cal.intrinsics, fit.camera_from_world, cal.avg_reprojection_error}, o.out);
+  const calibration::CameraModel cam(cal.intrinsics, fit.camera_from_world);
+  const Eigen::Vector3d c = cam.position();
+  std::cout << std::fixed << std::setprecision(2) << "floor pose from " << fit.points << " points"
+            << (missing.empty() ? "" : " (tags not seen: " + ids(missing) + ")") << "\nreprojection " << fit.rms_px
+            << " px RMS; on the floor " << fit.rms_mm << " mm RMS, " << fit.max_mm << " mm at most\ncamera at ("
+            << c.x() << ", " << c.y() << ", " << c.z() << ") m\nwrote " << o.out << "\n";
+}
+
+void run_check(const FloorOptions& o) {
+  calibration::CameraModel cam = [&] {
+    try {
+      return calibration::load_camera_yaml(o.calib);
+    } catch (const std::runtime_error& e) {
+      throw UsageError(e.what());
+    }
+  }();
+  const cv::Mat img = floor_image(o.src);
+  std::vector<int> missing;
+  const auto pts = from_floor_tags(img, o.floor_tags, missing);
+  const auto now = calibration::evaluate_floor_pose(cam, pts);
+  const auto refit = calibration::solve_floor_pose(cam.intrinsics(), pts);
+  const Eigen::Vector3d moved = calibration::CameraModel(cam.intrinsics(), refit.camera_from_world).position() - cam.position();
+  const double turned = Eigen::AngleAxisd(cam.camera_from_world().linear().transpose() * refit.camera_from_world.linear()).angle() * 180.0 / M_PI;
+  const bool ok = now.rms_mm <= o.tolerance_mm;
+  std::cout << std::fixed << std::setprecision(1) << (ok ? "calibration holds" : "the camera has moved") << ": floor error "
+            << now.rms_mm << " mm RMS, " << now.max_mm << " mm at most (tolerance " << o.tolerance_mm << " mm) over "
+            << now.points << " points" << (missing.empty() ? "" : " (tags not seen: " + ids(missing) + ")")
+            << "\nre-fitted: the camera is " << 1000.0 * moved.norm() << " mm and " << std::setprecision(2) << turned
+            << " deg from the saved pose\n";
+  if (!ok) throw std::runtime_error("calibration check failed: recalibrate the floor (smbc calibrate floor)");
+}
+
+}  // namespace
+
+void add_calibrate_command(CLI::App& app) {
+  CLI::App* cal = app.add_subcommand("calibrate", "Camera calibration: intrinsics, the floor pose, and a check");
+  cal->require_subcommand(1);
+
+  auto io = std::make_shared<IntrinsicsOptions>();
+  CLI::App* in = cal->add_subcommand("intrinsics", "Intrinsics and lens distortion from views of a board");
+  in->add_option("--images", io->src.images, "Folder of images");
+  in->add_option("--video", io->src.video, "Video file");
+  in->add_option("--camera", io->src.camera, "V4L2 camera index: views are captured when the board is still and new");
+  in->add_option("--board", io->board, "chessboard:COLSxROWS:SQUARE_M | charuco:COLSxROWS:SQUARE_M:MARKER_M:DICT | tag-grid:COLSxROWS:TAG_M:SPACING_M[:FAMILY[:FIRST_ID]]")->required();
+  in->add_option("--out", io->out, "Calibration file to write (OpenCV YAML)")->required();
+  in->add_option("--model", io->model, "plumb_bob | rational")->capture_default_str();
+  in->add_option("--report", io->report, "Folder for report.txt, coverage.png, undistorted.png");
+  in->add_option("--every", io->every, "Video: use one frame in N")->capture_default_str();
+  in->add_option("--views", io->views, "Camera: views to capture")->capture_default_str();
+  in->callback([io] { run_intrinsics(*io); });
+
+  auto fo = std::make_shared<FloorOptions>();
+  CLI::App* fl = cal->add_subcommand("floor", "The camera's pose over the floor from floor tags or point pairs");
+  fl->add_option("--image", fo->src.image, "Image of the floor");
+  fl->add_option("--camera", fo->src.camera, "V4L2 camera index");
+  fl->add_option("--calib", fo->calib, "Calibration file with the intrinsics")->required();
+  fl->add_option("--floor-tags", fo->floor_tags, "floor.yaml: tags on the floor (id, x, y, yaw_deg, size)");
+  fl->add_option("--points", fo->points, "Pixel/floor point pairs (YAML), instead of tags");
+  fl->add_option("--out", fo->out, "Calibration file to write")->required();
+  fl->callback([fo] { run_floor(*fo); });
+
+  auto co = std::make_shared<FloorOptions>();
+  CLI::App* ck = cal->add_subcommand("check", "Says, in millimetres on the floor, whether the camera has moved");
+  ck->add_option("--calib", co->calib, "Saved calibration file")->required();
+  ck->add_option("--image", co->src.image, "Image of the floor");
+  ck->add_option("--camera", co->src.camera, "V4L2 camera index");
+  ck->add_option("--floor-tags", co->floor_tags, "floor.yaml")->required();
+  ck->add_option("--tolerance-mm", co->tolerance_mm, "Largest RMS floor error that still passes")->capture_default_str();
+  ck->callback([co] { run_check(*co); });
+}
+
+}  // namespace smbc::apps
