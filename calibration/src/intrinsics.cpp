@@ -192,9 +192,13 @@ bool detect_tag_grid(const cv::Mat& gray_in, const BoardSpec& board, BoardView& 
     if (index < 0 || index >= n_tags) continue;
     ++seen[static_cast<std::size_t>(index)];
     std::array<cv::Point2f, 4> corners;
-    for (int k = 0; k < 4; ++k)
+    bool inside = true;  // a tag cut by the image border has its outer corners extrapolated, not seen
+    for (int k = 0; k < 4; ++k) {
       corners[static_cast<std::size_t>(k)] = {static_cast<float>(d->p[k][0] - 0.5), static_cast<float>(d->p[k][1] - 0.5)};
-    found.emplace_back(index, corners);
+      const cv::Point2f& c = corners[static_cast<std::size_t>(k)];
+      inside &= c.x >= 1.0f && c.y >= 1.0f && c.x <= gray.cols - 2.0f && c.y <= gray.rows - 2.0f;
+    }
+    if (inside) found.emplace_back(index, corners);
   }
   apriltag_detections_destroy(dets);
   apriltag_detector_destroy(detector);

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "smbc/calibration/tag_family.hpp"
+#include "smbc/sim/renderer.hpp"
 
 using namespace smbc::calibration;
 namespace fs = std::filesystem;
@@ -395,4 +396,56 @@ TEST(CalibrateIntrinsics, SyntheticTagGridRecoversTheCamera) {
       worst_shift = std::max(worst_shift, cv::norm(distorted[i] - cv::Point2d(v.image_points[i])));
   }
   EXPECT_LT(worst_shift, 0.3);
+}
+
+// The check with the renderer: an AprilTag-grid board lying on the floor, filmed by a
+// known camera (barrel lens) from twenty rig poses, gives back fx, fy, cx, cy within 0.3 %.
+TEST(Intrinsics, RenderedTagGridBoardGivesBackTheCamera) {
+  const BoardSpec board = parse_board("tag-grid:8x5:0.06:0.015");
+  // The board on the floor: board x right, y down (z into the floor) is floor (x, -y), a proper
+  // rotation; each tag's top row faces board -y, i.e. floor +y.
+  smbc::sim::World world;
+  world.arena = {-0.5, -1.0, 1.2, 0.5, false};  // only the board's surroundings matter
+  world.floor_tags.family = board.family;
+  const double pitch = board.square + board.spacing;
+  for (int r = 0; r < board.rows; ++r)
+    for (int c = 0; c < board.cols; ++c)
+      world.floor_tags.tags.push_back(
+          {board.first_id + r * board.cols + c, {c * pitch + board.square / 2, -(r * pitch + board.square / 2)},
+           std::numbers::pi / 2, board.square});
+  smbc::sim::RenderParams rp;
+  rp.grid_spacing = 0.0;
+  const Eigen::Vector2d centre(4 * pitch, -2.5 * pitch);
+  std::vector<BoardView> views;
+  Intrinsics truth;
+  std::mt19937 rng(21);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int i = 0; i < 20; ++i) {
+    OverheadRig rig;
+    rig.width = 1280;
+    rig.height_px = 720;
+    rig.hfov = 70.0 * std::numbers::pi / 180.0;
+    rig.height = 0.7 + 0.15 * u(rng);
+    rig.tilt = (20.0 + 20.0 * u(rng)) * std::numbers::pi / 180.0;
+    rig.yaw = std::numbers::pi * u(rng);
+    rig.target = centre + Eigen::Vector2d(0.25 * u(rng), 0.15 * u(rng));  // the board toward the image's edges
+    rig.distortion = {-0.15, 0.03, 0.0, 0.0, 0.0};
+    const CameraModel cam = CameraModel::from_rig(rig);
+    truth = cam.intrinsics();
+    rp.seed = static_cast<std::uint64_t>(i + 1);
+    const cv::Mat frame = smbc::sim::Renderer(cam, rp).render(world, 0.0, {}, 0);
+    BoardView v;
+    ASSERT_TRUE(detect_board(frame, board, v)) << "view " << i;
+    v.name = "view " + std::to_string(i);
+    views.push_back(v);
+  }
+  const IntrinsicsResult r = calibrate_intrinsics(views, cv::Size(1280, 720));
+  RecordProperty("rms_px", std::to_string(r.rms));
+  RecordProperty("fx", std::to_string(r.intrinsics.fx) + " (truth " + std::to_string(truth.fx) + ")");
+  EXPECT_TRUE(r.dropped.empty());
+  EXPECT_LT(r.rms, 0.3);
+  EXPECT_NEAR(r.intrinsics.fx, truth.fx, 0.003 * truth.fx);
+  EXPECT_NEAR(r.intrinsics.fy, truth.fy, 0.003 * truth.fy);
+  EXPECT_NEAR(r.intrinsics.cx, truth.cx, 0.003 * truth.cx);
+  EXPECT_NEAR(r.intrinsics.cy, truth.cy, 0.003 * truth.cy);
 }
