@@ -212,9 +212,24 @@ calibration::CalibrationFile read_calibration(const std::string& file) {
   }
 }
 
-cv::Mat floor_image(const Source& s) {
+// The floor image, which must be of the calibration's size.
+cv::Mat floor_image(const Source& s, const calibration::Intrinsics& k, const std::string& calib) {
   if (!s.image.empty() == (s.camera >= 0)) throw UsageError("give exactly one of --image, --camera");
-  return s.camera >= 0 ? grab(s.camera) : read_image(s.image, "--image");
+  cv::Mat img = s.camera >= 0 ? grab(s.camera) : read_image(s.image, "--image");
+  if (img.cols != k.width || img.rows != k.height)
+    throw UsageError("the image is " + std::to_string(img.cols) + "x" + std::to_string(img.rows) + " but " + calib +
+                     " is for " + std::to_string(k.width) + "x" + std::to_string(k.height));
+  return img;
+}
+
+// A fit whose failure is the input's fault (too few points, all on a line).
+template <class Fit>
+calibration::FloorFit fit_or_usage(Fit&& fit) {
+  try {
+    return fit();
+  } catch (const std::runtime_error& e) {
+    throw UsageError(e.what());
+  }
 }
 
 // Correspondences from the floor tags seen in the image; names the listed tags not seen.
@@ -267,18 +282,9 @@ void run_floor(const FloorOptions& o) {
       throw UsageError(e.what());
     }
   } else {
-    const cv::Mat img = floor_image(o.src);
-    if (img.cols != cal.intrinsics.width || img.rows != cal.intrinsics.height)
-      throw UsageError("the image is " + std::to_string(img.cols) + "x" + std::to_string(img.rows) + " but " + o.calib +
-                       " is for " + std::to_string(cal.intrinsics.width) + "x" + std::to_string(cal.intrinsics.height));
-    pts = from_floor_tags(img, o.floor_tags, missing);
+    pts = from_floor_tags(floor_image(o.src, cal.intrinsics, o.calib), o.floor_tags, missing);
   }
-  calibration::FloorFit fit;
-  try {
-    fit = calibration::solve_floor_pose(cal.intrinsics, pts);
-  } catch (const std::runtime_error& e) {
-    throw UsageError(e.what());
-  }
+  const calibration::FloorFit fit = fit_or_usage([&] { return calibration::solve_floor_pose(cal.intrinsics, pts); });
   calibration::save_calibration_yaml({cal.intrinsics, fit.camera_from_world, cal.avg_reprojection_error}, o.out);
   const calibration::CameraModel cam(cal.intrinsics, fit.camera_from_world);
   const Eigen::Vector3d c = cam.position();
@@ -296,11 +302,10 @@ void run_check(const FloorOptions& o) {
       throw UsageError(e.what());
     }
   }();
-  const cv::Mat img = floor_image(o.src);
   std::vector<int> missing;
-  const auto pts = from_floor_tags(img, o.floor_tags, missing);
-  const auto now = calibration::evaluate_floor_pose(cam, pts);
-  const auto refit = calibration::solve_floor_pose(cam.intrinsics(), pts);
+  const auto pts = from_floor_tags(floor_image(o.src, cam.intrinsics(), o.calib), o.floor_tags, missing);
+  const auto now = fit_or_usage([&] { return calibration::evaluate_floor_pose(cam, pts); });
+  const auto refit = fit_or_usage([&] { return calibration::solve_floor_pose(cam.intrinsics(), pts); });
   const Eigen::Vector3d moved = calibration::CameraModel(cam.intrinsics(), refit.camera_from_world).position() - cam.position();
   const double turned = Eigen::AngleAxisd(cam.camera_from_world().linear().transpose() * refit.camera_from_world.linear()).angle() * 180.0 / M_PI;
   const bool ok = now.rms_mm <= o.tolerance_mm;

@@ -8,6 +8,7 @@ foreach(module control calibration vision sim apps)
   add_executable(smbc_${module}_tests ${SMBC_TEST_SOURCES})
   target_link_libraries(smbc_${module}_tests PRIVATE smbc::sim smbc::vision smbc::calibration smbc::control
                         opencv_imgcodecs opencv_videoio GTest::gtest_main smbc_warnings)
+  target_include_directories(smbc_${module}_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
   target_compile_definitions(smbc_${module}_tests PRIVATE
     SMBC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     SMBC_BINARY_DIR="${PROJECT_BINARY_DIR}"

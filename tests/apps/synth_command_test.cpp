@@ -10,6 +10,8 @@
 //      outputs;
 //   5. tags: one PNG per id, big enough to print the asked size at the asked dpi, decodable.
 #include <gtest/gtest.h>
+
+#include "test_support.hpp"
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -41,6 +43,8 @@
 
 namespace {
 
+using namespace smbc::test;
+
 namespace fs = std::filesystem;
 using Eigen::Vector2d;
 using Eigen::Vector3d;
@@ -53,135 +57,8 @@ constexpr const char* kHeader = "frame,t,robot,tag_id,x,y,yaw,c0_u,c0_v,c1_u,c1_
 enum Col { FRAME, T, ROBOT, TAG_ID, X, Y, YAW, C0U };  // corner k: C0U + 2k, C0U + 2k + 1
 constexpr std::size_t kColumns = 15;
 
-// A fresh folder under the system temp folder, removed at the end.
-class TempDir {
- public:
-  TempDir() {
-    static std::atomic<int> counter{0};
-    std::random_device rd;
-    const auto now = std::chrono::steady_clock::now().time_since_epoch().count();
-    for (int attempt = 0; attempt < 100; ++attempt) {
-      const fs::path p = fs::temp_directory_path() /
-                         ("smbc_synth_command_test_" + std::to_string(::getpid()) + "_" + std::to_string(counter++) +
-                          "_" + std::to_string(now) + "_" + std::to_string(rd()));
-      if (fs::create_directory(p)) {
-        path_ = p;
-        return;
-      }
-    }
-    throw std::runtime_error("cannot make a temp folder");
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::permissions(path_, fs::perms::owner_all, fs::perm_options::add, ec);
-    fs::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
-
-std::string quote(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
-
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
-void write_text(const fs::path& p, const std::string& text) {
-  std::ofstream out(p, std::ios::binary);
-  out << text;
-}
-
-struct RunResult {
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-};
-
-// Runs `smbc ARGS` (ARGS already quoted as needed): stdout through popen, stderr to a temp file.
-RunResult run(const std::string& args) {
-  TempDir errdir;
-  const fs::path errfile = errdir.path() / "stderr.txt";
-  const std::string cmd = quote(kExe.string()) + " " + args + " 2>" + quote(errfile.string());
-  RunResult r;
-  FILE* pipe = ::popen(cmd.c_str(), "r");
-  if (!pipe) {
-    ADD_FAILURE() << "popen failed: " << cmd;
-    return r;
-  }
-  std::array<char, 4096> buf{};
-  std::size_t n = 0;
-  while ((n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0) r.out.append(buf.data(), n);
-  const int status = ::pclose(pipe);
-  r.exit_code = (status != -1 && WIFEXITED(status)) ? WEXITSTATUS(status) : -1;
-  r.err = read_text(errfile);
-  return r;
-}
-
 std::string synth_args(const fs::path& scenario, const fs::path& out, const std::string& extra) {
   return "synth " + quote(scenario.string()) + " --out " + quote(out.string()) + (extra.empty() ? "" : " " + extra);
-}
-
-// stderr is exactly one line, "smbc: error: ...\n".
-void expect_one_error_line(const RunResult& r) {
-  EXPECT_EQ(r.err.rfind("smbc: error:", 0), 0u) << "stderr: " << r.err;
-  ASSERT_FALSE(r.err.empty());
-  EXPECT_EQ(r.err.back(), '\n') << r.err;
-  EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << "stderr is more than one line: " << r.err;
-}
-
-std::vector<std::string> entries(const fs::path& dir) {
-  std::vector<std::string> names;
-  if (!fs::is_directory(dir)) return names;
-  for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
-  std::sort(names.begin(), names.end());
-  return names;
-}
-
-std::string join(const std::vector<std::string>& v) {
-  std::string s;
-  for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
-  return s;
-}
-
-void expect_no_temp_files(const fs::path& dir) {
-  for (const std::string& name : entries(dir)) {
-    EXPECT_EQ(name.find(".tmp"), std::string::npos) << "leftover temporary file " << (dir / name);
-    EXPECT_NE(name.front(), '.') << "leftover hidden file " << (dir / name);
-  }
-}
-
-struct Csv {
-  std::string header;
-  std::vector<std::vector<double>> rows;
-};
-
-Csv read_csv(const fs::path& p) {
-  Csv csv;
-  std::ifstream in(p);
-  std::getline(in, csv.header);
-  std::string line;
-  while (std::getline(in, line)) {
-    std::vector<double> row;
-    std::stringstream ss(line);
-    std::string cell;
-    while (std::getline(ss, cell, ',')) {
-      char* end = nullptr;
-      const double v = std::strtod(cell.c_str(), &end);
-      EXPECT_TRUE(end != cell.c_str() && *end == '\0') << "not a number: '" << cell << "' in " << line;
-      row.push_back(v);
-    }
-    csv.rows.push_back(std::move(row));
-  }
-  return csv;
 }
 
 std::string frame_name(int k) {

@@ -1,0 +1,452 @@
+// End-to-end tests of `smbc calibrate intrinsics | floor | check`: they run the built executable
+// (SMBC_EXE), each in a fresh temporary folder, and check
+//   1. intrinsics on OpenCV's "left" chessboard set (/work/shared/data, skipped when absent)
+//      against the published result of OpenCV's own test (recipe A of the data set's README:
+//      K = [532.81 0 342.50; 0 532.93 233.89], RMS 0.1963 px), the report folder and the
+//      rational model;
+//   2. intrinsics on bad input: exit code 2, one line "smbc: error: ..." naming the cause, and no
+//      calibration file;
+//   3. floor on a synthetic doors frame (`smbc synth`, whose camera.yaml is the true camera):
+//      the pose from the floor tags within 3 mm and 0.1 deg, and from exact pixel/floor pairs
+//      within 1 mm;
+//   4. floor on bad input: exit code 2, one line, no output;
+//   5. check: the true calibration holds; one whose camera moved 3 cm does not (exit 1).
+#include <gtest/gtest.h>
+
+#include "test_support.hpp"
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <array>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iterator>
+#include <limits>
+#include <memory>
+#include <numbers>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "smbc/calibration/camera_model.hpp"
+
+namespace {
+
+using namespace smbc::test;
+
+namespace fs = std::filesystem;
+using Eigen::Vector2d;
+using Eigen::Vector3d;
+namespace cal = smbc::calibration;
+
+const fs::path kSource = SMBC_SOURCE_DIR;
+const fs::path kExe = SMBC_EXE;
+const fs::path kLeft = kSource / ".." / "shared" / "data" / "calibration" / "opencv-left";
+const fs::path kDoors = kSource / "datasets" / "scenarios" / "doors.yaml";
+const fs::path kFloorTags = kSource / "datasets" / "calibration" / "floor.yaml";
+
+std::string quote(const fs::path& p) { return smbc::test::quote(p.string()); }
+
+// Bad input: exit 2, one error line containing every one of `words`, and `out` not written.
+void expect_bad_input(const RunResult& r, const fs::path& out, const std::vector<std::string>& words) {
+  EXPECT_EQ(r.exit_code, 2) << "stdout: " << r.out << "\nstderr: " << r.err;
+  expect_one_error_line(r);
+  for (const std::string& w : words) EXPECT_NE(r.err.find(w), std::string::npos) << "'" << w << "' not in: " << r.err;
+  EXPECT_FALSE(fs::exists(out)) << out << " was written";
+  // Nor a temporary left next to it.
+  if (fs::is_directory(out.parent_path())) {
+    for (const auto& e : fs::directory_iterator(out.parent_path())) {
+      const std::string name = e.path().filename().string();
+      EXPECT_NE(name.rfind(out.filename().string(), 0), 0u) << "leftover " << e.path();
+    }
+  }
+}
+
+// The number right after the first occurrence of `prefix` in `text`; NaN when absent.
+double number_after(const std::string& text, const std::string& prefix) {
+  const std::size_t at = text.find(prefix);
+  if (at == std::string::npos) return std::numeric_limits<double>::quiet_NaN();
+  const char* begin = text.c_str() + at + prefix.size();
+  char* end = nullptr;
+  const double v = std::strtod(begin, &end);
+  return end == begin ? std::numeric_limits<double>::quiet_NaN() : v;
+}
+
+bool is_png(const fs::path& p) {
+  const std::string s = read_text(p);
+  return s.size() > 8 && s.substr(0, 8) == std::string("\x89PNG\r\n\x1a\n", 8);
+}
+
+double angle_deg(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
+  return Eigen::AngleAxisd(a.transpose() * b).angle() * 180.0 / std::numbers::pi;
+}
+
+std::string intrinsics_args(const fs::path& images, const fs::path& out, const std::string& extra = "") {
+  return "calibrate intrinsics --images " + quote(images) + " --board chessboard:9x6:1.0 --out " + quote(out) +
+         (extra.empty() ? "" : " " + extra);
+}
+
+// ---- 1. intrinsics on opencv-left ------------------------------------------------------------
+
+class CalibrateIntrinsics : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (!fs::is_directory(kLeft) || !fs::is_regular_file(kLeft / "left01.jpg"))
+      GTEST_SKIP() << "the OpenCV left chessboard set is not at " << kLeft.lexically_normal();
+  }
+  // The plumb_bob run with --report, shared by the tests below.
+  static const RunResult& shared() {
+    if (!result_) {
+      dir_ = new TempDir;
+      result_ = new RunResult(run(intrinsics_args(kLeft, out(), "--report " + quote(report()))));
+    }
+    return *result_;
+  }
+  static fs::path out() { return dir_->path() / "left.yaml"; }
+  static fs::path report() { return dir_->path() / "report"; }
+  static void TearDownTestSuite() {
+    delete result_;
+    result_ = nullptr;
+    delete dir_;
+    dir_ = nullptr;
+  }
+
+ private:
+  static inline TempDir* dir_ = nullptr;
+  static inline RunResult* result_ = nullptr;
+};
+
+TEST_F(CalibrateIntrinsics, OpenCvLeftMatchesThePublishedResult) {
+  const RunResult& r = shared();
+  ASSERT_EQ(r.exit_code, 0) << "stdout: " << r.out << "\nstderr: " << r.err;
+  ASSERT_TRUE(fs::is_regular_file(out()));
+  const cal::CalibrationFile f = cal::load_calibration_yaml(out());
+  EXPECT_FALSE(f.camera_from_world.has_value()) << "intrinsics alone must not write a floor pose";
+  const cal::Intrinsics& k = f.intrinsics;
+  EXPECT_EQ(k.width, 640);
+  EXPECT_EQ(k.height, 480);
+  EXPECT_EQ(k.model, cal::DistortionModel::PlumbBob);
+  EXPECT_EQ(k.distortion.size(), 5u);
+  // OpenCV's test_calibration.py, recipe A of the data set's README.
+  EXPECT_NEAR(k.fx, 532.81, 1.0);
+  EXPECT_NEAR(k.fy, 532.93, 1.0);
+  EXPECT_NEAR(k.cx, 342.50, 1.0);
+  EXPECT_NEAR(k.cy, 233.89, 1.0);
+  EXPECT_NEAR(f.avg_reprojection_error, 0.1963, 0.01);
+}
+
+TEST_F(CalibrateIntrinsics, StdoutReportsRmsAndPerViewErrors) {
+  const RunResult& r = shared();
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NEAR(number_after(r.out, "RMS reprojection error: "), 0.1963, 0.01) << r.out;
+  EXPECT_NE(r.out.find("views: 13 with the board, 0 without"), std::string::npos) << r.out;
+  const std::size_t per_view = r.out.find("per view (px):");
+  ASSERT_NE(per_view, std::string::npos) << r.out;
+  const std::string tail = r.out.substr(per_view);
+  const std::vector<std::string> names = {"left01.jpg", "left02.jpg", "left03.jpg", "left04.jpg", "left05.jpg",
+                                          "left06.jpg", "left07.jpg", "left08.jpg", "left09.jpg", "left11.jpg",
+                                          "left12.jpg", "left13.jpg", "left14.jpg"};
+  for (const std::string& n : names) {
+    const double e = number_after(tail, "  " + n + " ");
+    EXPECT_TRUE(e > 0.0 && e < 1.5) << n << ": " << e << "\n" << r.out;
+  }
+}
+
+TEST_F(CalibrateIntrinsics, ReportFolderHasTextAndImages) {
+  const RunResult& r = shared();
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  ASSERT_TRUE(fs::is_regular_file(report() / "report.txt"));
+  const std::string txt = read_text(report() / "report.txt");
+  EXPECT_NE(txt.find("RMS reprojection error"), std::string::npos) << txt;
+  EXPECT_NE(txt.find("per view"), std::string::npos) << txt;
+  for (const char* png : {"coverage.png", "undistorted.png"}) {
+    ASSERT_TRUE(fs::is_regular_file(report() / png)) << png;
+    EXPECT_TRUE(is_png(report() / png)) << png << " has no PNG signature";
+    const cv::Mat img = cv::imread((report() / png).string(), cv::IMREAD_UNCHANGED);
+    ASSERT_FALSE(img.empty()) << png;
+    EXPECT_EQ(img.cols, 640) << png;
+    EXPECT_EQ(img.rows, 480) << png;
+  }
+}
+
+TEST_F(CalibrateIntrinsics, RationalModelWritesEightCoefficients) {
+  TempDir d;
+  const fs::path out = d.path() / "rational.yaml";
+  const RunResult r = run(intrinsics_args(kLeft, out, "--model rational"));
+  ASSERT_EQ(r.exit_code, 0) << "stdout: " << r.out << "\nstderr: " << r.err;
+  const cal::CalibrationFile f = cal::load_calibration_yaml(out);
+  EXPECT_EQ(f.intrinsics.model, cal::DistortionModel::Rational);
+  EXPECT_EQ(f.intrinsics.distortion.size(), 8u);
+  EXPECT_FALSE(f.camera_from_world.has_value());
+  // More parameters fit at least about as well; the focal length stays near the plumb_bob one.
+  EXPECT_GT(f.avg_reprojection_error, 0.0);
+  EXPECT_LT(f.avg_reprojection_error, 0.25);
+  EXPECT_NEAR(f.intrinsics.fx, 532.8, 10.0);
+  EXPECT_NEAR(f.intrinsics.fy, 532.9, 10.0);
+}
+
+// ---- 2. intrinsics on bad input --------------------------------------------------------------
+
+TEST(CalibrateIntrinsicsBadInput, NoBoardInAnyImage) {
+  TempDir d;
+  const fs::path imgs = d.path() / "blank";
+  fs::create_directory(imgs);
+  for (int i = 0; i < 4; ++i)
+    ASSERT_TRUE(cv::imwrite((imgs / ("blank" + std::to_string(i) + ".png")).string(),
+                            cv::Mat(480, 640, CV_8UC3, cv::Scalar::all(40 * i + 60))));
+  const fs::path out = d.path() / "out.yaml";
+  expect_bad_input(run(intrinsics_args(imgs, out)), out, {"no view", "chessboard:9x6:1.0"});
+}
+
+TEST(CalibrateIntrinsicsBadInput, TooFewViews) {
+  if (!fs::is_regular_file(kLeft / "left01.jpg")) GTEST_SKIP() << "the OpenCV left chessboard set is not at " << kLeft;
+  TempDir d;
+  const fs::path imgs = d.path() / "three";
+  fs::create_directory(imgs);
+  for (const char* n : {"left01.jpg", "left03.jpg", "left05.jpg"}) fs::copy_file(kLeft / n, imgs / n);
+  const fs::path out = d.path() / "out.yaml";
+  expect_bad_input(run(intrinsics_args(imgs, out)), out, {"3 views", "at least 5"});
+}
+
+TEST(CalibrateIntrinsicsBadInput, MixedImageSizes) {
+  TempDir d;
+  const fs::path imgs = d.path() / "mixed";
+  fs::create_directory(imgs);
+  ASSERT_TRUE(cv::imwrite((imgs / "a.png").string(), cv::Mat(480, 640, CV_8UC3, cv::Scalar::all(128))));
+  ASSERT_TRUE(cv::imwrite((imgs / "b.png").string(), cv::Mat(240, 320, CV_8UC3, cv::Scalar::all(128))));
+  const fs::path out = d.path() / "out.yaml";
+  expect_bad_input(run(intrinsics_args(imgs, out)), out, {"different sizes", "b.png", "320x240", "640x480"});
+}
+
+TEST(CalibrateIntrinsicsBadInput, UnreadableImage) {
+  TempDir d;
+  const fs::path imgs = d.path() / "garbage";
+  fs::create_directory(imgs);
+  ASSERT_TRUE(cv::imwrite((imgs / "a.png").string(), cv::Mat(480, 640, CV_8UC3, cv::Scalar::all(128))));
+  write_text(imgs / "b.png", "this is not a PNG at all \x01\x02\x03 garbage bytes");
+  const fs::path out = d.path() / "out.yaml";
+  expect_bad_input(run(intrinsics_args(imgs, out)), out, {"b.png", "not a readable image"});
+}
+
+TEST(CalibrateIntrinsicsBadInput, MissingFolder) {
+  TempDir d;
+  const fs::path out = d.path() / "out.yaml";
+  expect_bad_input(run(intrinsics_args(d.path() / "no_such_folder", out)), out,
+                   {"--images", "no such folder", "no_such_folder"});
+}
+
+TEST(CalibrateIntrinsicsBadInput, BadBoardString) {
+  TempDir d;
+  const fs::path out = d.path() / "out.yaml";
+  const RunResult r = run("calibrate intrinsics --images " + quote(kSource) + " --board chessboard:9by6:1.0 --out " +
+                          quote(out));
+  expect_bad_input(r, out, {"--board", "9by6"});
+}
+
+TEST(CalibrateIntrinsicsBadInput, TwoSourcesAtOnce) {
+  TempDir d;
+  const fs::path imgs = d.path() / "imgs";
+  fs::create_directory(imgs);
+  const fs::path out = d.path() / "out.yaml";
+  const RunResult r = run(intrinsics_args(imgs, out, "--video " + quote(d.path() / "v.mp4")));
+  expect_bad_input(r, out, {"exactly one of", "--images", "--video"});
+}
+
+TEST(CalibrateIntrinsicsBadInput, FisheyeIsNotSupported) {
+  TempDir d;
+  const fs::path imgs = d.path() / "imgs";
+  fs::create_directory(imgs);
+  const fs::path out = d.path() / "out.yaml";
+  expect_bad_input(run(intrinsics_args(imgs, out, "--model fisheye")), out, {"--model", "fisheye", "not supported"});
+}
+
+// ---- 3. floor on a synthetic doors frame -----------------------------------------------------
+
+// One PNG frame of the doors scenario, rendered once for the floor and check tests (the folder is
+// removed at exit).
+const fs::path& doors() {
+  static const std::unique_ptr<TempDir> dir = std::make_unique<TempDir>();
+  static const fs::path p = dir->path() / "doors";
+  static const RunResult r = run("synth " + quote(kDoors) + " --out " + quote(p) + " --duration 0.05 --format png");
+  EXPECT_EQ(r.exit_code, 0) << "synth failed\nstdout: " << r.out << "\nstderr: " << r.err;
+  return p;
+}
+fs::path frame() { return doors() / "frames" / "frame_000000.png"; }
+fs::path truth() { return doors() / "camera.yaml"; }
+
+std::string floor_args(const fs::path& image, const fs::path& calib, const std::string& source, const fs::path& out) {
+  return "calibrate floor --image " + quote(image) + " --calib " + quote(calib) + " " + source + " --out " + quote(out);
+}
+
+TEST(CalibrateFloor, FromFloorTagsRecoversTheTrueCamera) {
+  ASSERT_TRUE(fs::is_regular_file(frame()));
+  ASSERT_TRUE(fs::is_regular_file(truth()));
+  TempDir d;
+  const fs::path out = d.path() / "floor.yaml";
+  const RunResult r = run(floor_args(frame(), truth(), "--floor-tags " + quote(kFloorTags), out));
+  ASSERT_EQ(r.exit_code, 0) << "stdout: " << r.out << "\nstderr: " << r.err;
+  const cal::CameraModel want = cal::load_camera_yaml(truth());
+  const cal::CameraModel got = cal::load_camera_yaml(out);
+  EXPECT_EQ(got.intrinsics().width, want.intrinsics().width);
+  EXPECT_EQ(got.intrinsics().height, want.intrinsics().height);
+  EXPECT_DOUBLE_EQ(got.intrinsics().fx, want.intrinsics().fx);
+  const double moved_mm = 1000.0 * (got.position() - want.position()).norm();
+  EXPECT_LT(moved_mm, 3.0) << "camera at " << got.position().transpose() << ", truth " << want.position().transpose();
+  EXPECT_LT(angle_deg(got.camera_from_world().linear(), want.camera_from_world().linear()), 0.1);
+  // stdout: the floor error in mm (a few mm at most on a clean synthetic frame), all 6 tags used.
+  const double rms_mm = number_after(r.out, "on the floor ");
+  EXPECT_TRUE(rms_mm >= 0.0 && rms_mm < 5.0) << r.out;
+  EXPECT_NE(r.out.find(" mm RMS"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("floor pose from 24 points"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("tags not seen"), std::string::npos) << r.out;
+}
+
+TEST(CalibrateFloor, FromPointPairsRecoversTheTrueCamera) {
+  ASSERT_TRUE(fs::is_regular_file(truth()));
+  const cal::CameraModel want = cal::load_camera_yaml(truth());
+  TempDir d;
+  // Floor points spread over the arena, projected (with the lens distortion) by the true camera.
+  std::ostringstream yaml;
+  yaml << std::setprecision(17) << "points:\n";
+  int n = 0;
+  for (double x : {0.6, 1.8, 3.0, 4.2, 5.4}) {
+    for (double y : {0.7, 2.0, 3.3}) {
+      const auto px = want.project(Vector3d(x, y, 0.0));
+      ASSERT_TRUE(px.has_value());
+      ASSERT_TRUE(px->x() >= 0 && px->x() < want.intrinsics().width && px->y() >= 0 && px->y() < want.intrinsics().height)
+          << "(" << x << ", " << y << ") -> " << px->transpose();
+      yaml << "  - {pixel: [" << px->x() << ", " << px->y() << "], floor: [" << x << ", " << y << "]}\n";
+      ++n;
+    }
+  }
+  ASSERT_GE(n, 6);
+  write_text(d.path() / "pairs.yaml", yaml.str());
+  const fs::path out = d.path() / "floor.yaml";
+  const RunResult r = run(floor_args(frame(), truth(), "--points " + quote(d.path() / "pairs.yaml"), out));
+  ASSERT_EQ(r.exit_code, 0) << "stdout: " << r.out << "\nstderr: " << r.err;
+  const cal::CameraModel got = cal::load_camera_yaml(out);
+  EXPECT_LT(1000.0 * (got.position() - want.position()).norm(), 1.0)
+      << "camera at " << got.position().transpose() << ", truth " << want.position().transpose();
+  EXPECT_LT(angle_deg(got.camera_from_world().linear(), want.camera_from_world().linear()), 0.01);
+  EXPECT_NE(r.out.find("floor pose from " + std::to_string(n) + " points"), std::string::npos) << r.out;
+  EXPECT_LT(number_after(r.out, "on the floor "), 0.5) << r.out;
+}
+
+// ---- 4. floor on bad input -------------------------------------------------------------------
+
+TEST(CalibrateFloorBadInput, FloorTagsNotSeen) {
+  TempDir d;
+  std::string yaml = "family: tag36h11\ntags:\n";
+  for (int id = 500; id <= 505; ++id)
+    yaml += "  - {id: " + std::to_string(id) + ", x: " + std::to_string(0.3 + 0.9 * (id - 500)) +
+            ", y: 0.3, yaw_deg: 90, size: 0.15}\n";
+  write_text(d.path() / "absent.yaml", yaml);
+  const fs::path out = d.path() / "floor.yaml";
+  expect_bad_input(run(floor_args(frame(), truth(), "--floor-tags " + quote(d.path() / "absent.yaml"), out)), out,
+                   {"none of the floor tags", "absent.yaml"});
+}
+
+TEST(CalibrateFloorBadInput, ImageOfTheWrongSize) {
+  TempDir d;
+  const cv::Mat img = cv::imread(frame().string(), cv::IMREAD_COLOR);
+  ASSERT_FALSE(img.empty());
+  cv::Mat half;
+  cv::resize(img, half, cv::Size(img.cols / 2, img.rows / 2));
+  ASSERT_TRUE(cv::imwrite((d.path() / "half.png").string(), half));
+  const fs::path out = d.path() / "floor.yaml";
+  const std::string half_size = std::to_string(half.cols) + "x" + std::to_string(half.rows);
+  const std::string full_size = std::to_string(img.cols) + "x" + std::to_string(img.rows);
+  expect_bad_input(run(floor_args(d.path() / "half.png", truth(), "--floor-tags " + quote(kFloorTags), out)), out,
+                   {half_size, full_size});
+}
+
+TEST(CalibrateFloorBadInput, FloorTagsWithAnUnknownKey) {
+  TempDir d;
+  write_text(d.path() / "floor.yaml", read_text(kFloorTags) + "colour: red\n");
+  const fs::path out = d.path() / "out.yaml";
+  expect_bad_input(run(floor_args(frame(), truth(), "--floor-tags " + quote(d.path() / "floor.yaml"), out)), out,
+                   {"colour", "unknown key"});
+}
+
+TEST(CalibrateFloorBadInput, FewerThanFourPointPairs) {
+  TempDir d;
+  write_text(d.path() / "pairs.yaml",
+             "points:\n"
+             "  - {pixel: [100, 100], floor: [0.5, 3.5]}\n"
+             "  - {pixel: [1100, 100], floor: [5.5, 3.5]}\n"
+             "  - {pixel: [640, 600], floor: [3.0, 0.5]}\n");
+  const fs::path out = d.path() / "out.yaml";
+  expect_bad_input(run(floor_args(frame(), truth(), "--points " + quote(d.path() / "pairs.yaml"), out)), out,
+                   {"at least 4 points", "got 3"});
+}
+
+TEST(CalibrateFloorBadInput, MissingCalibFile) {
+  TempDir d;
+  const fs::path out = d.path() / "out.yaml";
+  expect_bad_input(run(floor_args(frame(), d.path() / "no_such_camera.yaml", "--floor-tags " + quote(kFloorTags), out)),
+                   out, {"no_such_camera.yaml", "cannot read"});
+}
+
+TEST(CalibrateFloorBadInput, CalibFileWithoutIntrinsics) {
+  TempDir d;
+  write_text(d.path() / "pose_only.yaml",
+             "%YAML:1.0\n---\n"
+             "camera_from_world_rotation: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n"
+             "   data: [ 1., 0., 0., 0., -1., 0., 0., 0., -1. ]\n"
+             "camera_from_world_translation: !!opencv-matrix\n   rows: 3\n   cols: 1\n   dt: d\n"
+             "   data: [ -3., 2., 2.6 ]\n");
+  const fs::path out = d.path() / "out.yaml";
+  expect_bad_input(run(floor_args(frame(), d.path() / "pose_only.yaml", "--floor-tags " + quote(kFloorTags), out)), out,
+                   {"pose_only.yaml", "image_width", "missing"});
+}
+
+// ---- 5. check --------------------------------------------------------------------------------
+
+std::string check_args(const fs::path& calib) {
+  return "calibrate check --calib " + quote(calib) + " --image " + quote(frame()) + " --floor-tags " + quote(kFloorTags);
+}
+
+TEST(CalibrateCheck, TheTrueCalibrationHolds) {
+  const RunResult r = run(check_args(truth()));
+  ASSERT_EQ(r.exit_code, 0) << "stdout: " << r.out << "\nstderr: " << r.err;
+  EXPECT_TRUE(r.err.empty()) << r.err;
+  EXPECT_EQ(r.out.rfind("calibration holds", 0), 0u) << r.out;
+  const double mm = number_after(r.out, "floor error ");
+  EXPECT_TRUE(mm >= 0.0 && mm < 5.0) << r.out;
+  EXPECT_NE(r.out.find(" mm RMS"), std::string::npos) << r.out;
+}
+
+TEST(CalibrateCheck, AMovedCameraFails) {
+  TempDir d;
+  const cal::CameraModel want = cal::load_camera_yaml(truth());
+  Eigen::Isometry3d T = want.camera_from_world();
+  // The camera looks straight down (R = diag(1, -1, -1)): t.x + 0.03 moves its centre 3 cm along
+  // floor -x, so every back-projected floor point is off by 30 mm.
+  T.translation().x() += 0.03;
+  const fs::path moved = d.path() / "moved.yaml";
+  cal::save_camera_yaml(cal::CameraModel(want.intrinsics(), T), moved);
+  const RunResult r = run(check_args(moved));
+  EXPECT_EQ(r.exit_code, 1) << "stdout: " << r.out << "\nstderr: " << r.err;
+  expect_one_error_line(r);
+  EXPECT_EQ(r.out.rfind("the camera has moved", 0), 0u) << r.out;
+  const double mm = number_after(r.out, "floor error ");
+  EXPECT_TRUE(mm > 20.0 && mm < 40.0) << r.out;
+  EXPECT_NE(r.out.find(" mm RMS"), std::string::npos) << r.out;
+  // The re-fit says how far it moved: about 30 mm.
+  const double refit_mm = number_after(r.out, "the camera is ");
+  EXPECT_NEAR(refit_mm, 30.0, 5.0) << r.out;
+}
+
+}  // namespace
