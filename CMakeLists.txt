@@ -32,7 +32,7 @@ if(SMBC_SANITIZE)
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d videoio aruco)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d videoio highgui aruco)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)

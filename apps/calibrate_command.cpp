@@ -4,6 +4,7 @@
 #include <cmath>
 #include <iomanip>
 #include <iostream>
+#include <opencv2/highgui.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
@@ -53,9 +54,10 @@ cv::Mat grab(int camera) {
 
 struct IntrinsicsOptions {
   Source src;
-  std::string board, out, model = "plumb_bob", report;
-  int every = 15;  // video: one frame in `every`
-  int views = 20;  // camera: views to collect
+  std::string board, out, model = "plumb_bob", report, camera_info;
+  int every = 15;     // video: one frame in `every`
+  int views = 20;     // camera: views to collect
+  bool show = false;  // camera: a window with the detection and the coverage so far
 };
 
 void run_intrinsics(const IntrinsicsOptions& o) {
@@ -126,7 +128,19 @@ void run_intrinsics(const IntrinsicsOptions& o) {
     std::vector<cv::Point2f> last_kept, previous;
     for (int i = 0; static_cast<int>(views.size()) < o.views && i < 30 * 600 && cap.read(f); ++i) {
       calibration::BoardView v;
-      if (!calibration::detect_board(f, board, v)) {
+      const bool seen = calibration::detect_board(f, board, v);
+      if (o.show) {
+        // The live frame over the coverage so far, the board's points in green when seen.
+        cv::Mat shown;
+        cv::addWeighted(f, 0.6, views.empty() ? cv::Mat::zeros(f.size(), f.type()) : calibration::coverage_image(views, f.size()),
+                        0.4, 0.0, shown);
+        for (const auto& p : v.image_points) cv::circle(shown, p, 3, cv::Scalar(0, 255, 0), cv::FILLED);
+        cv::putText(shown, std::to_string(views.size()) + "/" + std::to_string(o.views) + " views (Esc: stop)",
+                    cv::Point(10, 30), cv::FONT_HERSHEY_SIMPLEX, 0.8, cv::Scalar(255, 255, 255), 2);
+        cv::imshow("smbc calibrate", shown);
+        if (cv::waitKey(1) == 27) break;
+      }
+      if (!seen) {
         previous.clear();
         continue;
       }
@@ -160,6 +174,7 @@ void run_intrinsics(const IntrinsicsOptions& o) {
     throw UsageError(e.what());
   }
   calibration::save_calibration_yaml({r.intrinsics, std::nullopt, r.rms}, o.out);
+  if (!o.camera_info.empty()) calibration::save_camera_info(r.intrinsics, o.camera_info);
 
   std::ostringstream rep;
   rep << std::fixed << std::setprecision(4);
@@ -180,7 +195,7 @@ void run_intrinsics(const IntrinsicsOptions& o) {
   rep << "\nper view (px):";
   for (std::size_t i = 0; i < r.used.size(); ++i) rep << "\n  " << r.used[i] << " " << r.view_errors[i];
   if (r.used.size() < 10) rep << "\nwarning: fewer than 10 views; the standard deviations above say how far to trust it";
-  rep << "\nwrote " << o.out << "\n";
+  rep << "\nwrote " << o.out << (o.camera_info.empty() ? "" : " and " + o.camera_info) << "\n";
   std::cout << rep.str();
   if (!o.report.empty()) {
     make_output_dir(o.report);
@@ -334,6 +349,8 @@ void add_calibrate_command(CLI::App& app) {
   in->add_option("--report", io->report, "Folder for report.txt, coverage.png, undistorted.png");
   in->add_option("--every", io->every, "Video: use one frame in N")->capture_default_str();
   in->add_option("--views", io->views, "Camera: views to capture")->capture_default_str();
+  in->add_flag("--show", io->show, "Camera: a window with the detection and the coverage so far");
+  in->add_option("--camera-info", io->camera_info, "Also write the intrinsics as ROS camera_info YAML");
   in->callback([io] { run_intrinsics(*io); });
 
   auto fo = std::make_shared<FloorOptions>();

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "arguments.hpp"
 #include "errors.hpp"
 #include "output.hpp"
 #include "smbc/control/angle.hpp"
@@ -39,12 +40,7 @@ sim::SimResult run_and_write(const sim::Scenario& sc, const std::filesystem::pat
 
 void run_sim(const SimOptions& o) {
   sim::Scenario sc = sim::load_scenario(o.scenario);
-  if (!o.controller.empty()) {
-    const auto kind = control::parse_controller_kind(o.controller);
-    if (!kind) throw UsageError("argument --controller: must be smc, paper-literal or potential-field, got '" +
-                                o.controller + "'");
-    sc.controller.kind = *kind;
-  }
+  apply_controller_arg(sc, o.controller);
   if (!o.start.empty()) {
     if (o.start.size() != 3 || !std::isfinite(o.start[0]) || !std::isfinite(o.start[1]) || !std::isfinite(o.start[2]))
       throw UsageError("argument --start: expected x,y,yaw_deg (three finite numbers)");

@@ -13,6 +13,7 @@
 #include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
+#include "arguments.hpp"
 #include "errors.hpp"
 #include "output.hpp"
 #include "smbc/calibration/tag_family.hpp"
@@ -128,45 +129,9 @@ std::string relocated_scenario(const fs::path& file, const fs::path& out_dir) {
          out.c_str() + "\n";
 }
 
-// The robots and controller of a scenario, without its world: what a run on recorded or live
-// frames needs (the same keys as the scenario file, read by the same code).
-std::string robots_yaml(const sim::Scenario& sc) {
-  std::ostringstream y;
-  y << std::setprecision(10);
-  const auto& c = sc.controller;
-  y << "# Robots and controller of scenario '" << sc.name << "', written by smbc synth.\n";
-  y << "controller:\n  type: " << control::to_string(c.kind) << "\n  v_max: " << c.velocity.v_max
-    << "\n  accel: " << c.velocity.accel << "\n  goal_tolerance: " << c.goal_tolerance << "\n  k_att: " << c.dtg.k_att
-    << "\n  k_rep: " << c.k_rep << "\n  dtg_d_r: " << c.dtg.d_r << "\n  dtg_d_phi: " << c.dtg.d_phi
-    << "\n  oa_d_r: " << c.oa.d_r << "\n  oa_d_phi: " << c.oa.d_phi
-    << "\n  weight: " << (c.oa.weight == control::WeightShape::Linear ? "linear" : "cosine")
-    << "\n  side_hysteresis: " << c.oa.side_hysteresis << "\n  d_safe: " << c.oa.d_safe
-    << "\n  stop_margin: " << c.oa.stop_margin << "\n  gamma_max_deg: " << control::rad_to_deg(c.oa.gamma_max)
-    << "\n  goal_mask: " << (c.goal_mask ? "true" : "false") << "\n  obstacle_min_scale: " << c.velocity.obstacle_min_scale
-    << "\n  motion_d_r: " << c.motion.d_r << "\n  motion_d_phi: " << c.motion.d_phi << "\n  lookahead: " << c.motion.lookahead
-    << "\n  max_ref_error: " << c.motion.max_ref_error << "\n";
-  y << "robots:\n";
-  for (const auto& r : sc.robots) {
-    const auto& k = r.config;
-    const auto& t = r.look.tag;
-    y << "  - name: " << r.name << "\n    goal: {x: " << r.goal.x() << ", y: " << r.goal.y() << "}\n"
-      << "    robot: {axle_length: " << k.axle_length << ", wheel_radius: " << k.wheel_radius
-      << ", body_radius: " << k.body_radius << ", max_wheel_speed: " << k.max_wheel_speed
-      << ", max_wheel_accel: " << k.max_wheel_accel << "}\n"
-      << "    tag: {family: " << t.family << ", id: " << t.id << ", size: " << t.size << ", offset: [" << t.offset.x()
-      << ", " << t.offset.y() << "], yaw_deg: " << control::rad_to_deg(t.yaw) << "}\n"
-      << "    look: {height: " << r.look.height << "}\n";
-  }
-  return y.str();
-}
-
 void run_synth(const SynthOptions& o) {
   sim::Scenario sc = sim::load_scenario(o.scenario);
-  if (!o.controller.empty()) {
-    const auto kind = control::parse_controller_kind(o.controller);
-    if (!kind) throw UsageError("argument --controller: must be smc, paper-literal or potential-field, got '" + o.controller + "'");
-    sc.controller.kind = *kind;
-  }
+  apply_controller_arg(sc, o.controller);
   if (!(o.fps > 0.0 && o.fps <= 240.0)) throw UsageError("argument --fps: must be in (0, 240]");
   if (o.format != "mp4" && o.format != "png") throw UsageError("argument --format: must be mp4 or png, got '" + o.format + "'");
   if (o.duration < 0.0) throw UsageError("argument --duration: must not be negative");
@@ -223,7 +188,7 @@ void run_synth(const SynthOptions& o) {
   AtomicFile world(dir / "scenario.yaml");
   world.stream() << relocated_scenario(o.scenario, dir);
   AtomicFile robots(dir / "robots.yaml");
-  robots.stream() << robots_yaml(sc);
+  robots.stream() << sim::robots_yaml(sc);
   try {
     AtomicFile::commit_all({&gt, &world, &robots});
   } catch (...) {

@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <fstream>
+#include <iomanip>
+#include <sstream>
 
 #include "smbc/control/angle.hpp"
 #include "smbc/calibration/tag_family.hpp"
@@ -189,6 +191,36 @@ control::ControllerParams read_controller_params(MapReader& r, control::Controll
   p.motion.lookahead = r.positive("lookahead", p.motion.lookahead);
   p.motion.max_ref_error = r.positive("max_ref_error", p.motion.max_ref_error);
   return p;
+}
+
+std::string robots_yaml(const Scenario& sc) {
+  std::ostringstream y;
+  y << std::setprecision(10);
+  const auto& c = sc.controller;
+  y << "# Robots and controller of scenario '" << sc.name << "', written by smbc.\n";
+  y << "controller:\n  type: " << control::to_string(c.kind) << "\n  v_max: " << c.velocity.v_max
+    << "\n  accel: " << c.velocity.accel << "\n  goal_tolerance: " << c.goal_tolerance << "\n  k_att: " << c.dtg.k_att
+    << "\n  k_rep: " << c.k_rep << "\n  dtg_d_r: " << c.dtg.d_r << "\n  dtg_d_phi: " << c.dtg.d_phi
+    << "\n  oa_d_r: " << c.oa.d_r << "\n  oa_d_phi: " << c.oa.d_phi
+    << "\n  weight: " << (c.oa.weight == control::WeightShape::Linear ? "linear" : "cosine")
+    << "\n  side_hysteresis: " << c.oa.side_hysteresis << "\n  d_safe: " << c.oa.d_safe
+    << "\n  stop_margin: " << c.oa.stop_margin << "\n  gamma_max_deg: " << control::rad_to_deg(c.oa.gamma_max)
+    << "\n  goal_mask: " << (c.goal_mask ? "true" : "false") << "\n  obstacle_min_scale: " << c.velocity.obstacle_min_scale
+    << "\n  motion_d_r: " << c.motion.d_r << "\n  motion_d_phi: " << c.motion.d_phi << "\n  lookahead: " << c.motion.lookahead
+    << "\n  max_ref_error: " << c.motion.max_ref_error << "\n";
+  y << "robots:\n";
+  for (const auto& r : sc.robots) {
+    const auto& k = r.config;
+    const auto& t = r.look.tag;
+    y << "  - name: " << r.name << "\n    goal: {x: " << r.goal.x() << ", y: " << r.goal.y() << "}\n"
+      << "    robot: {axle_length: " << k.axle_length << ", wheel_radius: " << k.wheel_radius
+      << ", body_radius: " << k.body_radius << ", max_wheel_speed: " << k.max_wheel_speed
+      << ", max_wheel_accel: " << k.max_wheel_accel << "}\n"
+      << "    tag: {family: " << t.family << ", id: " << t.id << ", size: " << t.size << ", offset: [" << t.offset.x()
+      << ", " << t.offset.y() << "], yaw_deg: " << control::rad_to_deg(t.yaw) << "}\n"
+      << "    look: {height: " << r.look.height << "}\n";
+  }
+  return y.str();
 }
 
 Scenario load_scenario(const std::filesystem::path& path) {

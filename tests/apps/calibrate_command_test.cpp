@@ -197,6 +197,19 @@ TEST_F(CalibrateIntrinsics, RationalModelWritesEightCoefficients) {
   EXPECT_NEAR(f.intrinsics.fy, 532.9, 10.0);
 }
 
+TEST_F(CalibrateIntrinsics, CameraInfoExportMatchesTheCalibrationFile) {
+  TempDir d;
+  const fs::path out = d.path() / "camera.yaml", info = d.path() / "camera_info.yaml";
+  const RunResult r = run(intrinsics_args(kLeft, out, "--camera-info " + quote(info)));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const cal::Intrinsics ros = cal::load_camera_info(info);
+  const cal::CalibrationFile f = cal::load_calibration_yaml(out);
+  EXPECT_NEAR(ros.fx, f.intrinsics.fx, 1e-9);
+  EXPECT_NEAR(ros.cy, f.intrinsics.cy, 1e-9);
+  ASSERT_EQ(ros.distortion.size(), f.intrinsics.distortion.size());
+  for (std::size_t i = 0; i < ros.distortion.size(); ++i) EXPECT_NEAR(ros.distortion[i], f.intrinsics.distortion[i], 1e-12);
+}
+
 // ---- 2. intrinsics on bad input --------------------------------------------------------------
 
 TEST(CalibrateIntrinsicsBadInput, NoBoardInAnyImage) {

@@ -616,3 +616,42 @@ TEST(ScenarioErrors, RobotsEmptyOrMissing) {
 
 }  // namespace
 }  // namespace smbc::sim
+
+// robots.yaml (written for runs on recorded frames) reads back into the same parameters: the
+// writer and the reader are one mapping.
+TEST(RobotsYaml, ControllerAndRobotsReadBack) {
+  using namespace smbc::sim;
+  Scenario s;
+  s.controller.kind = smbc::control::ControllerKind::PaperLiteral;
+  s.controller.velocity.v_max = 0.27;
+  s.controller.oa.d_safe = 0.45;
+  s.controller.oa.weight = smbc::control::WeightShape::Linear;
+  s.controller.oa.gamma_max = 0.9;
+  s.controller.goal_mask = false;
+  s.controller.motion.lookahead = 0.15;
+  RobotSpec r;
+  r.name = std::string("bot");
+  r.goal = {1.5, 2.5};
+  r.config.body_radius = 0.12;
+  r.look.tag.id = 7;
+  r.look.tag.size = 0.07;
+  s.robots.push_back(r);
+  const YAML::Node root = YAML::Load(robots_yaml(s));
+  MapReader c(root["controller"], "controller", "robots.yaml");
+  const smbc::control::ControllerParams p = read_controller_params(c);
+  EXPECT_NO_THROW(c.done());
+  EXPECT_EQ(p.kind, s.controller.kind);
+  EXPECT_DOUBLE_EQ(p.velocity.v_max, 0.27);
+  EXPECT_DOUBLE_EQ(p.oa.d_safe, 0.45);
+  EXPECT_EQ(p.oa.weight, smbc::control::WeightShape::Linear);
+  EXPECT_NEAR(p.oa.gamma_max, 0.9, 1e-9);
+  EXPECT_FALSE(p.goal_mask);
+  EXPECT_DOUBLE_EQ(p.motion.lookahead, 0.15);
+  const YAML::Node bot = root["robots"][0];
+  EXPECT_EQ(bot["name"].as<std::string>(), "bot");
+  MapReader rc(bot["robot"], "robots[0].robot", "robots.yaml");
+  EXPECT_DOUBLE_EQ(read_robot_config(rc).body_radius, 0.12);
+  EXPECT_NO_THROW(rc.done());
+  EXPECT_EQ(bot["tag"]["id"].as<int>(), 7);
+  EXPECT_DOUBLE_EQ(bot["tag"]["size"].as<double>(), 0.07);
+}

@@ -60,6 +60,11 @@ Scenario load_scenario(const std::filesystem::path& file);
 control::ControllerParams read_controller_params(MapReader& r, control::ControllerParams base = {});
 control::RobotConfig read_robot_config(MapReader& r, control::RobotConfig base = {});
 
+// The robots and controller of a scenario without its world, in the scenario file's keys (what a
+// run on recorded or live frames needs): every key read_controller_params and read_robot_config
+// read, written back, so that the two stay one mapping.
+std::string robots_yaml(const Scenario& s);
+
 // Checks that depend on the whole scenario (starts free, goals inside the arena and free,
 // limits consistent). Errors name RobotSpec::start_key / goal_key. Throws ConfigError.
 void validate_scenario(const Scenario& s);
