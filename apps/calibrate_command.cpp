@@ -74,9 +74,10 @@ void run_intrinsics(const IntrinsicsOptions& o) {
     params.model = calibration::DistortionModel::PlumbBob;
   } else if (o.model == "rational") {
     params.model = calibration::DistortionModel::Rational;
+  } else if (o.model == "fisheye") {
+    params.model = calibration::DistortionModel::Fisheye;
   } else {
-    throw UsageError("argument --model: must be plumb_bob or rational, got '" + o.model +
-                     "' (fisheye lenses are not supported yet)");
+    throw UsageError("argument --model: must be plumb_bob, rational or fisheye, got '" + o.model + "'");
   }
 
   std::vector<calibration::BoardView> views;
@@ -189,7 +190,9 @@ void run_intrinsics(const IntrinsicsOptions& o) {
   rep << "\nRMS reprojection error: " << r.rms << " px\n";
   const auto& k = r.intrinsics;
   rep << "fx " << k.fx << " +- " << r.std_fx << "  fy " << k.fy << " +- " << r.std_fy << "  cx " << k.cx << " +- "
-      << r.std_cx << "  cy " << k.cy << " +- " << r.std_cy << " (px, 1 sigma)\ndistortion:";
+      << r.std_cx << "  cy " << k.cy << " +- " << r.std_cy << " (px, 1 sigma"
+      << (k.model == calibration::DistortionModel::Fisheye ? "; OpenCV's fisheye calibration gives none: 0" : "")
+      << ")\ndistortion:";
   for (std::size_t i = 0; i < k.distortion.size(); ++i)
     rep << " " << k.distortion[i] << (i < r.std_distortion.size() ? " +- " + std::to_string(r.std_distortion[i]) : "");
   rep << "\nper view (px):";
@@ -345,7 +348,7 @@ void add_calibrate_command(CLI::App& app) {
   in->add_option("--camera", io->src.camera, "V4L2 camera index: views are captured when the board is still and new");
   in->add_option("--board", io->board, "chessboard:COLSxROWS:SQUARE_M | charuco:COLSxROWS:SQUARE_M:MARKER_M:DICT | tag-grid:COLSxROWS:TAG_M:SPACING_M[:FAMILY[:FIRST_ID]]")->required();
   in->add_option("--out", io->out, "Calibration file to write (OpenCV YAML)")->required();
-  in->add_option("--model", io->model, "plumb_bob | rational")->capture_default_str();
+  in->add_option("--model", io->model, "plumb_bob | rational | fisheye")->capture_default_str();
   in->add_option("--report", io->report, "Folder for report.txt, coverage.png, undistorted.png");
   in->add_option("--every", io->every, "Video: use one frame in N")->capture_default_str();
   in->add_option("--views", io->views, "Camera: views to capture")->capture_default_str();

@@ -80,8 +80,6 @@ void write_atomically(const fs::path& file, const std::string& text) {
   }
 }
 
-std::size_t coefficient_count(DistortionModel m) { return m == DistortionModel::Rational ? 8 : 5; }
-
 // The checks of validate(Intrinsics), phrased with the file's keys. K is row-major 3x3.
 Intrinsics make_intrinsics(const fs::path& file, int width, int height, const std::array<double, 9>& K,
                            const std::vector<double>& dist, DistortionModel model, const std::string& dist_key) {
@@ -178,12 +176,15 @@ CalibrationFile load_calibration_yaml(const fs::path& file) {
 
   const cv::Mat Dm = cv_matrix(store, file, "distortion_coefficients", "1x5 or 1x8");
   const int count = static_cast<int>(Dm.total());
-  if (!((Dm.rows == 1 || Dm.cols == 1) && (count == 5 || count == 8))) {
-    fail(file, "distortion_coefficients", "must be a 1x5 (plumb_bob) or 1x8 (rational) matrix, got " + mat_size(Dm));
+  if (!((Dm.rows == 1 || Dm.cols == 1) && (count == 4 || count == 5 || count == 8))) {
+    fail(file, "distortion_coefficients",
+         "must be a 1x5 (plumb_bob), 1x8 (rational) or 1x4 (fisheye) matrix, got " + mat_size(Dm));
   }
   std::vector<double> dist(static_cast<std::size_t>(count));
   for (int i = 0; i < count; ++i) dist[static_cast<std::size_t>(i)] = Dm.at<double>(Dm.rows == 1 ? 0 : i, Dm.rows == 1 ? i : 0);
-  const DistortionModel model = count == 8 ? DistortionModel::Rational : DistortionModel::PlumbBob;
+  const DistortionModel model = count == 8   ? DistortionModel::Rational
+                                : count == 4 ? DistortionModel::Fisheye
+                                             : DistortionModel::PlumbBob;
 
   CalibrationFile out;
   if (const cv::FileNode e = store["avg_reprojection_error"]; !e.empty() && !e.isNone()) {
@@ -256,7 +257,8 @@ void save_calibration_yaml(const CalibrationFile& c, const fs::path& file) {
     out << "image_width" << k.width;
     out << "image_height" << k.height;
     out << "camera_matrix" << K;
-    out.writeComment(k.model == DistortionModel::Rational ? "rational: k1 k2 p1 p2 k3 k4 k5 k6"
+    out.writeComment(k.model == DistortionModel::Rational  ? "rational: k1 k2 p1 p2 k3 k4 k5 k6"
+                     : k.model == DistortionModel::Fisheye ? "fisheye (equidistant, cv::fisheye): k1 k2 k3 k4"
                                                            : "plumb_bob: k1 k2 p1 p2 k3");
     out << "distortion_coefficients" << D;
     if (avg_reprojection_error >= 0.0) out << "avg_reprojection_error" << avg_reprojection_error;
@@ -351,22 +353,24 @@ Intrinsics load_camera_info(const fs::path& file) {
   const int height = ros_positive_int(root, file, "image_height");
 
   const YAML::Node model_node = ros_required(root, file, "distortion_model");
-  if (!model_node.IsScalar()) fail(file, "distortion_model", "must be plumb_bob or rational_polynomial");
+  if (!model_node.IsScalar()) fail(file, "distortion_model", "must be plumb_bob, rational_polynomial or equidistant");
   const std::string model_name = model_node.Scalar();
   DistortionModel model = DistortionModel::PlumbBob;
   if (model_name == "plumb_bob") {
     model = DistortionModel::PlumbBob;
   } else if (model_name == "rational_polynomial") {
     model = DistortionModel::Rational;
+  } else if (model_name == "equidistant") {
+    model = DistortionModel::Fisheye;
   } else {
-    fail(file, "distortion_model", "must be plumb_bob or rational_polynomial, got '" + model_name + "'");
+    fail(file, "distortion_model", "must be plumb_bob, rational_polynomial or equidistant, got '" + model_name + "'");
   }
 
   const std::vector<double> Kv = ros_matrix(root, file, "camera_matrix", 3, 3);
   std::array<double, 9> K{};
   std::copy(Kv.begin(), Kv.end(), K.begin());
 
-  const int n = static_cast<int>(coefficient_count(model));
+  const int n = static_cast<int>(distortion_count(model));
   const YAML::Node dn = ros_required(root, file, "distortion_coefficients");
   if (dn.IsMap() && dn["cols"] && dn["cols"].IsScalar() && dn["cols"].Scalar() != std::to_string(n)) {
     fail(file, "distortion_coefficients",
@@ -393,7 +397,9 @@ void save_camera_info(const Intrinsics& k, const fs::path& file, const std::stri
   out << YAML::Key << "camera_name" << YAML::Value << camera_name;
   matrix(out, "camera_matrix", 3, 3, {k.fx, 0.0, k.cx, 0.0, k.fy, k.cy, 0.0, 0.0, 1.0});
   out << YAML::Key << "distortion_model" << YAML::Value
-      << (k.model == DistortionModel::Rational ? "rational_polynomial" : "plumb_bob");
+      << (k.model == DistortionModel::Rational  ? "rational_polynomial"
+          : k.model == DistortionModel::Fisheye ? "equidistant"
+                                                : "plumb_bob");
   matrix(out, "distortion_coefficients", 1, static_cast<int>(k.distortion.size()), k.distortion);
   matrix(out, "rectification_matrix", 3, 3, {1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0});
   matrix(out, "projection_matrix", 3, 4, {k.fx, 0.0, k.cx, 0.0, 0.0, k.fy, k.cy, 0.0, 0.0, 0.0, 1.0, 0.0});

@@ -40,13 +40,22 @@ std::string num(double v) {
 
 double deg(double rad) { return rad * 180.0 / std::numbers::pi; }
 
-std::size_t coefficient_count(DistortionModel m) { return m == DistortionModel::Rational ? 8 : 5; }
-const char* model_name(DistortionModel m) { return m == DistortionModel::Rational ? "rational" : "plumb_bob"; }
+const char* model_name(DistortionModel m) {
+  switch (m) {
+    case DistortionModel::Rational:
+      return "rational";
+    case DistortionModel::Fisheye:
+      return "fisheye";
+    case DistortionModel::PlumbBob:
+      break;
+  }
+  return "plumb_bob";
+}
 
 void check_distortion(DistortionModel model, const std::vector<double>& d) {
-  if (d.size() != coefficient_count(model)) {
+  if (d.size() != distortion_count(model)) {
     invalid("distortion", std::string("the ") + model_name(model) + " model needs " +
-                              std::to_string(coefficient_count(model)) + " coefficients, got " +
+                              std::to_string(distortion_count(model)) + " coefficients, got " +
                               std::to_string(d.size()));
   }
   for (std::size_t i = 0; i < d.size(); ++i) {
@@ -54,22 +63,41 @@ void check_distortion(DistortionModel model, const std::vector<double>& d) {
   }
 }
 
-// All eight coefficients (k1 k2 p1 p2 k3 k4 k5 k6), zeros past the model's count.
-std::array<double, 8> coefficients(const Intrinsics& k) {
+// The lens: its model and all eight coefficients (plumb_bob/rational: k1 k2 p1 p2 k3 k4 k5 k6;
+// fisheye: k1 k2 k3 k4), zeros past the model's count.
+struct Lens {
+  DistortionModel model = DistortionModel::PlumbBob;
   std::array<double, 8> c{};
-  for (std::size_t i = 0; i < k.distortion.size() && i < c.size(); ++i) c[i] = k.distortion[i];
-  return c;
-}
-
-bool all_zero(const std::array<double, 8>& c) {
-  for (double v : c) {
-    if (v != 0.0) return false;
+  bool none() const {
+    for (double v : c)
+      if (v != 0.0) return false;
+    return model != DistortionModel::Fisheye;  // a fisheye with zero coefficients still bends rays
   }
-  return true;
+};
+
+Lens lens_of(const Intrinsics& k) {
+  Lens l;
+  l.model = k.model;
+  for (std::size_t i = 0; i < k.distortion.size() && i < l.c.size(); ++i) l.c[i] = k.distortion[i];
+  return l;
 }
 
-// Normalised ideal coordinates -> normalised distorted coordinates (cv::projectPoints).
-Eigen::Vector2d distort_normalised(const std::array<double, 8>& c, const Eigen::Vector2d& p) {
+// The equidistant (fisheye) model, as cv::fisheye: theta_d = theta (1 + k1 theta^2 + ... + k4 theta^8),
+// theta the angle of the ray from the optical axis; the point moves radially to theta_d.
+double fisheye_theta_d(const std::array<double, 8>& c, double t) {
+  const double t2 = t * t;
+  return t * (1.0 + t2 * (c[0] + t2 * (c[1] + t2 * (c[2] + t2 * c[3]))));
+}
+
+// Normalised ideal coordinates -> normalised distorted coordinates (cv::projectPoints,
+// cv::fisheye::projectPoints).
+Eigen::Vector2d distort_normalised(const Lens& lens, const Eigen::Vector2d& p) {
+  const std::array<double, 8>& c = lens.c;
+  if (lens.model == DistortionModel::Fisheye) {
+    const double r = p.norm();
+    if (r < 1e-15) return p;
+    return p * (fisheye_theta_d(c, std::atan(r)) / r);
+  }
   const double x = p.x(), y = p.y();
   const double r2 = x * x + y * y, r4 = r2 * r2, r6 = r4 * r2;
   const double radial = (1.0 + c[0] * r2 + c[1] * r4 + c[4] * r6) / (1.0 + c[5] * r2 + c[6] * r4 + c[7] * r6);
@@ -77,9 +105,29 @@ Eigen::Vector2d distort_normalised(const std::array<double, 8>& c, const Eigen::
           y * radial + c[2] * (r2 + 2.0 * y * y) + 2.0 * c[3] * x * y};
 }
 
+// Fisheye inverse: Newton's method on theta_d(theta) = |pd|; NaN where no ray in front maps there.
+Eigen::Vector2d undistort_fisheye(const std::array<double, 8>& c, const Eigen::Vector2d& pd) {
+  const double rd = pd.norm();
+  if (rd < 1e-15) return pd;
+  double t = std::min(rd, 1.5);
+  for (int i = 0; i < 50; ++i) {
+    const double t2 = t * t;
+    const double slope = 1.0 + t2 * (3.0 * c[0] + t2 * (5.0 * c[1] + t2 * (7.0 * c[2] + t2 * 9.0 * c[3])));
+    if (!(slope > 0.0)) break;
+    const double step = (fisheye_theta_d(c, t) - rd) / slope;
+    t -= step;
+    if (std::abs(step) < 1e-15) break;
+  }
+  if (!(t >= 0.0 && t < std::numbers::pi / 2.0) || std::abs(fisheye_theta_d(c, t) - rd) > 1e-10)
+    return Eigen::Vector2d::Constant(std::numeric_limits<double>::quiet_NaN());
+  return pd * (std::tan(t) / rd);
+}
+
 // Normalised distorted coordinates -> normalised ideal coordinates (cv::undistortPoints'
 // fixed-point iteration, run to convergence). NaN if it diverges.
-Eigen::Vector2d undistort_normalised(const std::array<double, 8>& c, const Eigen::Vector2d& pd) {
+Eigen::Vector2d undistort_normalised(const Lens& lens, const Eigen::Vector2d& pd) {
+  if (lens.model == DistortionModel::Fisheye) return undistort_fisheye(lens.c, pd);
+  const std::array<double, 8>& c = lens.c;
   constexpr int kMaxIterations = 200;
   constexpr double kTolerance = 1e-14;
   Eigen::Vector2d p = pd;
@@ -96,7 +144,7 @@ Eigen::Vector2d undistort_normalised(const std::array<double, 8>& c, const Eigen
     if (step < kTolerance) return p;
   }
   // Not converged: accept only if the forward model reproduces the input (slow convergence).
-  if ((distort_normalised(c, p) - pd).cwiseAbs().maxCoeff() < 1e-10) return p;
+  if ((distort_normalised(lens, p) - pd).cwiseAbs().maxCoeff() < 1e-10) return p;
   return Eigen::Vector2d::Constant(std::numeric_limits<double>::quiet_NaN());
 }
 
@@ -111,6 +159,18 @@ void check_pose(const Eigen::Isometry3d& T) {
 }
 
 }  // namespace
+
+std::size_t distortion_count(DistortionModel m) {
+  switch (m) {
+    case DistortionModel::Rational:
+      return 8;
+    case DistortionModel::Fisheye:
+      return 4;
+    case DistortionModel::PlumbBob:
+      break;
+  }
+  return 5;
+}
 
 void validate(const Intrinsics& k) {
   if (k.width <= 0) invalid("width", "must be positive, got " + std::to_string(k.width));
@@ -191,22 +251,22 @@ std::optional<Eigen::Vector2d> CameraModel::project(const Eigen::Vector3d& world
 
 Eigen::Vector2d CameraModel::distort(const Eigen::Vector2d& ideal_pixel) const {
   const Eigen::Vector2d n((ideal_pixel.x() - k_.cx) / k_.fx, (ideal_pixel.y() - k_.cy) / k_.fy);
-  const Eigen::Vector2d d = distort_normalised(coefficients(k_), n);
+  const Eigen::Vector2d d = distort_normalised(lens_of(k_), n);
   return {k_.fx * d.x() + k_.cx, k_.fy * d.y() + k_.cy};
 }
 
 Eigen::Vector2d CameraModel::undistort(const Eigen::Vector2d& pixel) const {
-  const std::array<double, 8> c = coefficients(k_);
-  if (all_zero(c)) return pixel;
+  const Lens lens = lens_of(k_);
+  if (lens.none()) return pixel;
   const Eigen::Vector2d n((pixel.x() - k_.cx) / k_.fx, (pixel.y() - k_.cy) / k_.fy);
-  const Eigen::Vector2d u = undistort_normalised(c, n);
+  const Eigen::Vector2d u = undistort_normalised(lens, n);
   return {k_.fx * u.x() + k_.cx, k_.fy * u.y() + k_.cy};
 }
 
 std::optional<Eigen::Vector3d> CameraModel::backproject(const Eigen::Vector2d& pixel, double plane_z) const {
-  const std::array<double, 8> c = coefficients(k_);
+  const Lens lens = lens_of(k_);
   Eigen::Vector2d n((pixel.x() - k_.cx) / k_.fx, (pixel.y() - k_.cy) / k_.fy);
-  if (!all_zero(c)) n = undistort_normalised(c, n);
+  if (!lens.none()) n = undistort_normalised(lens, n);
   if (!n.allFinite() || !std::isfinite(plane_z)) return std::nullopt;
   const Eigen::Matrix3d R_wc = T_cw_.linear().transpose();
   const Eigen::Vector3d dir = R_wc * Eigen::Vector3d(n.x(), n.y(), 1.0);

@@ -123,11 +123,9 @@ FloorFit solve_floor_pose(const Intrinsics& k, const std::vector<FloorCorrespond
   if (points.size() < 4) throw std::runtime_error("the floor pose needs at least 4 points, got " + std::to_string(points.size()));
   std::vector<cv::Point3d> object;
   std::vector<cv::Point2d> image;
-  bool planar = true;
   for (const auto& p : points) {
     object.emplace_back(p.floor.x(), p.floor.y(), p.floor.z());
     image.emplace_back(p.pixel.x(), p.pixel.y());
-    planar &= std::abs(p.floor.z() - points.front().floor.z()) < 1e-9;
   }
   // All on one line: no pose.
   const Eigen::Vector3d a = points.front().floor;
@@ -137,10 +135,20 @@ FloorFit solve_floor_pose(const Intrinsics& k, const std::vector<FloorCorrespond
       spread = std::max(spread, (points[i].floor - a).cross(points[j].floor - a).norm());
   if (spread < 1e-8) throw std::runtime_error("the floor points are all on one line: no pose can be fitted");
 
+  // The lens is taken out with our camera model (any of its lens models), so that OpenCV solves a
+  // plain pinhole problem on ideal pixels.
+  const CameraModel lens(k, Eigen::Isometry3d::Identity());
+  for (auto& px : image) {
+    const Eigen::Vector2d ideal = lens.undistort({px.x, px.y});
+    if (!ideal.allFinite()) throw std::runtime_error("a floor point's pixel is outside the lens model's range");
+    px = {ideal.x(), ideal.y()};
+  }
   const cv::Mat K = (cv::Mat_<double>(3, 3) << k.fx, 0, k.cx, 0, k.fy, k.cy, 0, 0, 1);
-  const cv::Mat D(k.distortion, true);
+  const cv::Mat D;
   cv::Mat rvec, tvec;
-  if (!cv::solvePnP(object, image, K, D, rvec, tvec, false, planar ? cv::SOLVEPNP_IPPE : cv::SOLVEPNP_ITERATIVE))
+  // SQPnP: globally optimal for planar and non-planar points alike. (OpenCV 4.6's IPPE returned a
+  // wrong rotation for a camera looking straight down, where the rotation is pi about x.)
+  if (!cv::solvePnP(object, image, K, D, rvec, tvec, false, cv::SOLVEPNP_SQPNP))
     throw std::runtime_error("the floor pose could not be solved");
   cv::solvePnPRefineLM(object, image, K, D, rvec, tvec);
   cv::Mat R;

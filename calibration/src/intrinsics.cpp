@@ -12,7 +12,8 @@
 //        its black square's top-left corner at (col, row) * (size + spacing), x right, y down the
 //        board, z = 0. libapriltag's corner order is the tag's bottom-left, bottom-right, top-right,
 //        top-left.
-//   2. cv::calibrateCameraExtended (flags 0, or CALIB_RATIONAL_MODEL), default termination.
+//   2. cv::calibrateCameraExtended (flags 0, or CALIB_RATIONAL_MODEL), default termination; for
+//      fisheye lenses cv::fisheye::calibrate (no standard deviations: reported as 0).
 //   3. While the worst view's error exceeds max(view_error_factor * median, min_view_error_px) and
 //      dropping it leaves at least min_views: drop it (the worst first, one at a time, since one
 //      bad view inflates its neighbours' errors) and calibrate again.
@@ -239,6 +240,31 @@ Calibration run_calibration(const std::vector<const BoardView*>& views, cv::Size
   std::vector<cv::Mat> rvecs, tvecs;
   cv::Mat std_extrinsics;
   try {
+    if (model == DistortionModel::Fisheye) {
+      // cv::fisheye gives neither standard deviations nor per-view errors: the per-view RMS is
+      // computed here from its own reprojection.
+      std::vector<std::vector<cv::Point3d>> object_d;
+      std::vector<std::vector<cv::Point2d>> image_d;
+      for (std::size_t v = 0; v < object.size(); ++v) {
+        object_d.emplace_back(object[v].begin(), object[v].end());
+        image_d.emplace_back(image[v].begin(), image[v].end());
+      }
+      c.rms = cv::fisheye::calibrate(object_d, image_d, image_size, c.K, c.dist, rvecs, tvecs,
+                                     cv::fisheye::CALIB_RECOMPUTE_EXTRINSIC | cv::fisheye::CALIB_FIX_SKEW,
+                                     cv::TermCriteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 200, 1e-12));
+      c.per_view.create(static_cast<int>(object.size()), 1, CV_64F);
+      for (std::size_t v = 0; v < object_d.size(); ++v) {
+        std::vector<cv::Point2d> projected;
+        cv::fisheye::projectPoints(object_d[v], projected, rvecs[v], tvecs[v], c.K, c.dist);
+        double e2 = 0.0;
+        for (std::size_t i = 0; i < projected.size(); ++i) {
+          const cv::Point2d d = projected[i] - image_d[v][i];
+          e2 += d.dot(d);
+        }
+        c.per_view.at<double>(static_cast<int>(v)) = std::sqrt(e2 / projected.size());
+      }
+      return c;
+    }
     c.rms = cv::calibrateCamera(object, image, image_size, c.K, c.dist, rvecs, tvecs, c.std_intrinsics,
                                 std_extrinsics, c.per_view, flags);  // calibrateCameraExtended in Python
   } catch (const cv::Exception& e) {
@@ -417,7 +443,7 @@ IntrinsicsResult calibrate_intrinsics(const std::vector<BoardView>& views, cv::S
   k.cx = c.K.at<double>(0, 2);
   k.cy = c.K.at<double>(1, 2);
   k.model = params.model;
-  const std::size_t n_dist = params.model == DistortionModel::Rational ? 8 : 5;
+  const std::size_t n_dist = distortion_count(params.model);
   const cv::Mat dist = c.dist.reshape(1, 1);
   k.distortion.assign(n_dist, 0.0);
   for (std::size_t i = 0; i < n_dist && static_cast<int>(i) < dist.cols; ++i) k.distortion[i] = dist.at<double>(0, static_cast<int>(i));
@@ -427,7 +453,7 @@ IntrinsicsResult calibrate_intrinsics(const std::vector<BoardView>& views, cv::S
     r.view_errors.push_back(c.per_view.at<double>(static_cast<int>(i)));
   }
   r.dropped = std::move(dropped);
-  const cv::Mat sd = c.std_intrinsics.reshape(1, 1);
+  const cv::Mat sd = c.std_intrinsics.empty() ? cv::Mat() : c.std_intrinsics.reshape(1, 1);  // empty for fisheye
   auto sd_at = [&](std::size_t i) { return static_cast<int>(i) < sd.cols ? sd.at<double>(0, static_cast<int>(i)) : 0.0; };
   r.std_fx = sd_at(0);
   r.std_fy = sd_at(1);
@@ -469,7 +495,11 @@ cv::Mat undistortion_preview(const cv::Mat& image, const IntrinsicsResult& resul
                                 "x" + std::to_string(k.height));
   const cv::Matx33d K(k.fx, 0.0, k.cx, 0.0, k.fy, k.cy, 0.0, 0.0, 1.0);
   cv::Mat out;
-  cv::undistort(image, out, K, k.distortion);
+  if (k.model == DistortionModel::Fisheye) {
+    cv::fisheye::undistortImage(image, out, K, k.distortion, K);
+  } else {
+    cv::undistort(image, out, K, k.distortion);
+  }
   return out;
 }
 

@@ -112,25 +112,33 @@ Renderer::Renderer(const calibration::CameraModel& camera, const RenderParams& p
     : camera_(camera), params_(params) {
   validate(params_);
   const auto& k = camera_.intrinsics();
-  const bool distorted = std::any_of(k.distortion.begin(), k.distortion.end(), [](double d) { return d != 0.0; });
+  const bool distorted = k.model == calibration::DistortionModel::Fisheye ||
+                         std::any_of(k.distortion.begin(), k.distortion.end(), [](double d) { return d != 0.0; });
   if (!distorted) {
     canvas_origin_ = {0.0, 0.0};
     ideal_size_ = {k.width, k.height};
   } else {
-    // Ideal pixels of every output pixel; their bounding box is the ideal image to draw.
+    // Ideal pixels of every output pixel; their bounding box is the ideal image to draw, but at
+    // most half an image beyond each edge: a wide fisheye sends its periphery toward infinity on
+    // the ideal plane. Pixels past that (or whose ray does not exist) show the floor colour.
+    const double lo_u = -0.5 * k.width, hi_u = 1.5 * k.width, lo_v = -0.5 * k.height, hi_v = 1.5 * k.height;
     cv::Mat mx(k.height, k.width, CV_32FC1), my(k.height, k.width, CV_32FC1);
     double umin = 1e18, vmin = 1e18, umax = -1e18, vmax = -1e18;
     for (int y = 0; y < k.height; ++y) {
       for (int x = 0; x < k.width; ++x) {
-        const Vector2d u = camera_.undistort(Vector2d(x, y));
+        Vector2d u = camera_.undistort(Vector2d(x, y));
+        if (!u.allFinite() || u.x() < lo_u || u.x() > hi_u || u.y() < lo_v || u.y() > hi_v) u = Vector2d(-1e6, -1e6);
+        else {
+          umin = std::min(umin, u.x());
+          umax = std::max(umax, u.x());
+          vmin = std::min(vmin, u.y());
+          vmax = std::max(vmax, u.y());
+        }
         mx.at<float>(y, x) = static_cast<float>(u.x());
         my.at<float>(y, x) = static_cast<float>(u.y());
-        umin = std::min(umin, u.x());
-        umax = std::max(umax, u.x());
-        vmin = std::min(vmin, u.y());
-        vmax = std::max(vmax, u.y());
       }
     }
+    if (umin > umax) throw std::invalid_argument("render: the camera's lens maps no pixel to a ray in front of it");
     canvas_origin_ = {std::floor(umin) - 2.0, std::floor(vmin) - 2.0};
     ideal_size_ = {static_cast<int>(std::ceil(umax) - canvas_origin_.x) + 3,
                    static_cast<int>(std::ceil(vmax) - canvas_origin_.y) + 3};
@@ -361,7 +369,7 @@ cv::Mat Renderer::render(const World& world, double t, std::span<const RobotStat
   if (map1_.empty()) {
     out = ideal;
   } else {
-    cv::remap(ideal, out, map1_, map2_, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+    cv::remap(ideal, out, map1_, map2_, cv::INTER_LINEAR, cv::BORDER_CONSTANT, scalar(params_.floor_colour));
   }
   if (params_.light_gradient > 0.0 || params_.vignetting > 0.0) cv::multiply(out, gain_, out, 1.0 / kGainOne);
   if (params_.defocus_sigma > 0.0) cv::GaussianBlur(out, out, cv::Size(0, 0), params_.defocus_sigma);

@@ -278,13 +278,23 @@ Scenario load_scenario(const std::filesystem::path& path) {
       rig.height_px = r.integer("height_px", rig.height_px);
       rig.target = Vec2(0.5 * (s.world.arena.xmin + s.world.arena.xmax), 0.5 * (s.world.arena.ymin + s.world.arena.ymax));
       if (YAML::Node t = r.optional_node("target")) rig.target = read_point(t, file, r.key_path("target"));
+      const std::string model = r.string("model", "plumb_bob");
+      if (model == "plumb_bob") {
+        rig.model = calibration::DistortionModel::PlumbBob;
+      } else if (model == "rational") {
+        rig.model = calibration::DistortionModel::Rational;
+      } else if (model == "fisheye") {
+        rig.model = calibration::DistortionModel::Fisheye;
+      } else {
+        r.fail("model", "must be plumb_bob, rational or fisheye, got '" + model + "'");
+      }
+      const std::size_t n = calibration::distortion_count(rig.model);
+      rig.distortion.assign(n, 0.0);
       if (YAML::Node d = r.optional_node("distortion")) {
-        if (!d.IsSequence() || (d.size() != 5 && d.size() != 8))
-          r.fail("distortion", "must list 5 (plumb_bob) or 8 (rational) coefficients");
-        rig.distortion.clear();
-        for (std::size_t k = 0; k < d.size(); ++k)
-          rig.distortion.push_back(as_number(d[k], file, index_key(r.key_path("distortion"), k)));
-        rig.model = d.size() == 8 ? calibration::DistortionModel::Rational : calibration::DistortionModel::PlumbBob;
+        if (!d.IsSequence() || d.size() != n)
+          r.fail("distortion", "the " + model + " model takes " + std::to_string(n) + " coefficients");
+        for (std::size_t k = 0; k < n; ++k)
+          rig.distortion[k] = as_number(d[k], file, index_key(r.key_path("distortion"), k));
       }
       s.camera_rig = rig;
     }

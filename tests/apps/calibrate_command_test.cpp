@@ -277,12 +277,12 @@ TEST(CalibrateIntrinsicsBadInput, TwoSourcesAtOnce) {
   expect_bad_input(r, out, {"exactly one of", "--images", "--video"});
 }
 
-TEST(CalibrateIntrinsicsBadInput, FisheyeIsNotSupported) {
+TEST(CalibrateIntrinsicsBadInput, UnknownLensModel) {
   TempDir d;
   const fs::path imgs = d.path() / "imgs";
   fs::create_directory(imgs);
   const fs::path out = d.path() / "out.yaml";
-  expect_bad_input(run(intrinsics_args(imgs, out, "--model fisheye")), out, {"--model", "fisheye", "not supported"});
+  expect_bad_input(run(intrinsics_args(imgs, out, "--model pinhole")), out, {"--model", "pinhole", "fisheye"});
 }
 
 // ---- 3. floor on a synthetic doors frame -----------------------------------------------------

@@ -228,8 +228,8 @@ TEST_F(CameraFiles, LoadErrorsNameTheFileAndTheKey) {
     EXPECT_EQ(e, f + ": key 'camera_matrix': fx (element 0,0) must be positive, got 0");
   }
   {
-    const auto [f, e] = error_for("d4.yaml", replaced(replaced(kOpenCvYaml, "cols: 5", "cols: 4"), "-2.0e-03, 0. ]", "-2.0e-03 ]"));
-    EXPECT_EQ(e, f + ": key 'distortion_coefficients': must be a 1x5 (plumb_bob) or 1x8 (rational) matrix, got 1x4");
+    const auto [f, e] = error_for("d6.yaml", replaced(replaced(kOpenCvYaml, "cols: 5", "cols: 6"), "-2.0e-03, 0. ]", "-2.0e-03, 0., 0. ]"));
+    EXPECT_EQ(e, f + ": key 'distortion_coefficients': must be a 1x5 (plumb_bob), 1x8 (rational) or 1x4 (fisheye) matrix, got 1x6");
   }
   {
     const auto [f, e] = error_for("r_scaled.yaml", replaced(kOpenCvYaml, "data: [ 1., 0., 0., 0., -1.", "data: [ 1.1, 0., 0., 0., -1."));
@@ -314,8 +314,8 @@ TEST_F(CameraFiles, CameraInfoErrorsNameTheFileAndTheKey) {
     EXPECT_EQ(e, f + ": key 'camera_matrix': fx (element 0,0) must be positive, got 0");
   }
   {
-    const auto [f, e] = error_for("model.yaml", replaced(kRosYaml, "plumb_bob", "equidistant"));
-    EXPECT_EQ(e, f + ": key 'distortion_model': must be plumb_bob or rational_polynomial, got 'equidistant'");
+    const auto [f, e] = error_for("model.yaml", replaced(kRosYaml, "plumb_bob", "kannala_brandt"));
+    EXPECT_EQ(e, f + ": key 'distortion_model': must be plumb_bob, rational_polynomial or equidistant, got 'kannala_brandt'");
   }
   {
     const auto [f, e] = error_for("rational5.yaml", replaced(kRosYaml, "plumb_bob", "rational_polynomial"));
@@ -365,4 +365,21 @@ TEST_F(CameraFiles, IntrinsicsOnlyFilesLoadAsCalibrationButNotAsCamera) {
   // With the pose, both read the same file.
   save_camera_yaml(camera, file);
   EXPECT_TRUE(load_calibration_yaml(file).camera_from_world.has_value());
+}
+
+TEST_F(CameraFiles, FisheyeRoundTripsThroughBothFormats) {
+  Intrinsics k = example_camera(DistortionModel::PlumbBob).intrinsics();
+  k.model = DistortionModel::Fisheye;
+  k.distortion = {0.05, -0.01, 0.002, -0.0003};
+  const fs::path yaml = temp("fisheye.yaml"), info = temp("fisheye_info.yaml");
+  save_calibration_yaml({k, std::nullopt, -1.0}, yaml);
+  const CalibrationFile c = load_calibration_yaml(yaml);
+  EXPECT_EQ(c.intrinsics.model, DistortionModel::Fisheye);
+  ASSERT_EQ(c.intrinsics.distortion.size(), 4u);
+  for (std::size_t i = 0; i < 4; ++i) EXPECT_DOUBLE_EQ(c.intrinsics.distortion[i], k.distortion[i]);
+  save_camera_info(k, info);
+  EXPECT_NE(read(info).find("equidistant"), std::string::npos);
+  const Intrinsics ros = load_camera_info(info);
+  EXPECT_EQ(ros.model, DistortionModel::Fisheye);
+  EXPECT_DOUBLE_EQ(ros.distortion[3], k.distortion[3]);
 }

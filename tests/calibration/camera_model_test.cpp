@@ -443,3 +443,44 @@ TEST(CameraModelIdeal, ProjectIsDistortOfProjectIdeal) {
     EXPECT_LT((cam.undistort(*real) - *ideal).norm(), 1e-6);
   }
 }
+
+// The fisheye (equidistant) model against OpenCV's own, and its inverse.
+TEST(CameraModelFisheye, ProjectMatchesCvFisheyeAndUndistortInverts) {
+  Intrinsics k;
+  k.width = 1280;
+  k.height = 960;
+  k.fx = 420.0;
+  k.fy = 421.0;
+  k.cx = 641.0;
+  k.cy = 478.5;
+  k.model = DistortionModel::Fisheye;
+  k.distortion = {0.06, -0.02, 0.004, -0.0005};
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = Eigen::AngleAxisd(0.2, Eigen::Vector3d(0.3, 1.0, 0.1).normalized()).toRotationMatrix();
+  T.translation() = Eigen::Vector3d(0.1, -0.2, 1.5);
+  const CameraModel cam(k, T);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1.5, 1.5);
+  std::vector<cv::Point3d> pts;
+  for (int i = 0; i < 300; ++i) pts.emplace_back(u(rng), u(rng), 0.3 * u(rng));
+  const cv::Mat K = (cv::Mat_<double>(3, 3) << k.fx, 0, k.cx, 0, k.fy, k.cy, 0, 0, 1);
+  cv::Mat R(3, 3, CV_64F), rvec, tvec(3, 1, CV_64F);
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) R.at<double>(r, c) = T.linear()(r, c);
+    tvec.at<double>(r) = T.translation()(r);
+  }
+  cv::Rodrigues(R, rvec);
+  std::vector<cv::Point2d> ref;
+  cv::fisheye::projectPoints(pts, ref, rvec, tvec, K, k.distortion);
+  int checked = 0;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const auto p = cam.project({pts[i].x, pts[i].y, pts[i].z});
+    if (!p) continue;
+    EXPECT_NEAR(p->x(), ref[i].x, 1e-6);
+    EXPECT_NEAR(p->y(), ref[i].y, 1e-6);
+    const Eigen::Vector2d back = cam.distort(cam.undistort(*p));
+    EXPECT_LT((back - *p).norm(), 1e-6);
+    ++checked;
+  }
+  EXPECT_GT(checked, 200);
+}

@@ -44,14 +44,21 @@ double angle_deg(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
 }  // namespace
 
 TEST(FloorPose, RenderedFloorTagsGiveTheCameraWithinThreeMillimetres) {
-  for (double tilt : {0.0, 15.0}) {
+  struct Lens {
+    calibration::DistortionModel model;
+    std::vector<double> k;
+  };
+  const Lens barrel{calibration::DistortionModel::PlumbBob, {-0.1, 0.02, 0.0, 0.0, 0.0}};
+  const Lens fisheye{calibration::DistortionModel::Fisheye, {0.03, -0.005, 0.0, 0.0}};
+  for (const auto& [tilt, lens] : {std::pair{0.0, barrel}, std::pair{15.0, barrel}, std::pair{10.0, fisheye}}) {
     calibration::OverheadRig rig;
     rig.height = 2.2;
     rig.tilt = tilt * M_PI / 180.0;
     rig.yaw = 0.08;
     rig.hfov = 80.0 * M_PI / 180.0;
     rig.target = {1.5, 1.0};
-    rig.distortion = {-0.1, 0.02, 0.0, 0.0, 0.0};
+    rig.model = lens.model;
+    rig.distortion = lens.k;
     const auto truth = calibration::CameraModel::from_rig(rig);
     sim::World world;
     world.arena = {0, 0, 3, 2, false};

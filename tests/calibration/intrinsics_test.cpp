@@ -400,7 +400,10 @@ TEST(CalibrateIntrinsics, SyntheticTagGridRecoversTheCamera) {
 
 // The check with the renderer: an AprilTag-grid board lying on the floor, filmed by a
 // known camera (barrel lens) from twenty rig poses, gives back fx, fy, cx, cy within 0.3 %.
-TEST(Intrinsics, RenderedTagGridBoardGivesBackTheCamera) {
+namespace {
+
+// Twenty rendered views of a tag-grid board on the floor through `lens`, calibrated with its model.
+IntrinsicsResult calibrate_rendered_board(DistortionModel model, const std::vector<double>& lens, Intrinsics& truth) {
   const BoardSpec board = parse_board("tag-grid:8x5:0.06:0.015");
   // The board on the floor: board x right, y down (z into the floor) is floor (x, -y), a proper
   // rotation; each tag's top row faces board -y, i.e. floor +y.
@@ -417,7 +420,6 @@ TEST(Intrinsics, RenderedTagGridBoardGivesBackTheCamera) {
   rp.grid_spacing = 0.0;
   const Eigen::Vector2d centre(4 * pitch, -2.5 * pitch);
   std::vector<BoardView> views;
-  Intrinsics truth;
   std::mt19937 rng(21);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   for (int i = 0; i < 20; ++i) {
@@ -429,20 +431,43 @@ TEST(Intrinsics, RenderedTagGridBoardGivesBackTheCamera) {
     rig.tilt = (20.0 + 20.0 * u(rng)) * std::numbers::pi / 180.0;
     rig.yaw = std::numbers::pi * u(rng);
     rig.target = centre + Eigen::Vector2d(0.25 * u(rng), 0.15 * u(rng));  // the board toward the image's edges
-    rig.distortion = {-0.15, 0.03, 0.0, 0.0, 0.0};
+    rig.model = model;
+    rig.distortion = lens;
     const CameraModel cam = CameraModel::from_rig(rig);
     truth = cam.intrinsics();
     rp.seed = static_cast<std::uint64_t>(i + 1);
     const cv::Mat frame = smbc::sim::Renderer(cam, rp).render(world, 0.0, {}, 0);
     BoardView v;
-    ASSERT_TRUE(detect_board(frame, board, v)) << "view " << i;
+    EXPECT_TRUE(detect_board(frame, board, v)) << "view " << i;
     v.name = "view " + std::to_string(i);
     views.push_back(v);
   }
-  const IntrinsicsResult r = calibrate_intrinsics(views, cv::Size(1280, 720));
+  IntrinsicsParams params;
+  params.model = model;
+  return calibrate_intrinsics(views, cv::Size(1280, 720), params);
+}
+
+}  // namespace
+
+TEST(Intrinsics, RenderedTagGridBoardGivesBackTheCamera) {
+  Intrinsics truth;
+  const IntrinsicsResult r = calibrate_rendered_board(DistortionModel::PlumbBob, {-0.15, 0.03, 0.0, 0.0, 0.0}, truth);
   RecordProperty("rms_px", std::to_string(r.rms));
   RecordProperty("fx", std::to_string(r.intrinsics.fx) + " (truth " + std::to_string(truth.fx) + ")");
   EXPECT_TRUE(r.dropped.empty());
+  EXPECT_LT(r.rms, 0.3);
+  EXPECT_NEAR(r.intrinsics.fx, truth.fx, 0.003 * truth.fx);
+  EXPECT_NEAR(r.intrinsics.fy, truth.fy, 0.003 * truth.fy);
+  EXPECT_NEAR(r.intrinsics.cx, truth.cx, 0.003 * truth.cx);
+  EXPECT_NEAR(r.intrinsics.cy, truth.cy, 0.003 * truth.cy);
+}
+
+TEST(Intrinsics, RenderedBoardThroughAFisheyeLensGivesBackTheCamera) {
+  Intrinsics truth;
+  const IntrinsicsResult r = calibrate_rendered_board(DistortionModel::Fisheye, {0.04, -0.01, 0.0, 0.0}, truth);
+  RecordProperty("rms_px", std::to_string(r.rms));
+  RecordProperty("fx", std::to_string(r.intrinsics.fx) + " (truth " + std::to_string(truth.fx) + ")");
+  EXPECT_EQ(r.intrinsics.model, DistortionModel::Fisheye);
   EXPECT_LT(r.rms, 0.3);
   EXPECT_NEAR(r.intrinsics.fx, truth.fx, 0.003 * truth.fx);
   EXPECT_NEAR(r.intrinsics.fy, truth.fy, 0.003 * truth.fy);

@@ -10,7 +10,8 @@
 // Pixels use OpenCV's convention: (0, 0) is the centre of the top-left pixel.
 //
 //   1. project: X_c = R X_w + t; x = X_c / Z_c; distort (plumb_bob: k1 k2 p1 p2 k3; rational:
-//      + k4 k5 k6); u = fx x + cx, v = fy y + cy.
+//      + k4 k5 k6; fisheye: the ray's angle theta from the axis becomes theta (1 + k1 theta^2 + k2
+//      theta^4 + k3 theta^6 + k4 theta^8)); u = fx x + cx, v = fy y + cy.
 //   2. backproject: undistort the pixel (iteratively, as cv::undistortPoints), the ray from the
 //      camera centre through it, intersected with the plane z = h.
 #pragma once
@@ -27,7 +28,10 @@ namespace smbc::calibration {
 enum class DistortionModel {
   PlumbBob,  // 5 coefficients: k1, k2, p1, p2, k3 (all zero = no distortion)
   Rational,  // 8 coefficients: k1, k2, p1, p2, k3, k4, k5, k6
+  Fisheye,   // 4 coefficients: k1..k4 of the equidistant model (cv::fisheye; ROS "equidistant")
 };
+
+std::size_t distortion_count(DistortionModel model);  // 5, 8 or 4
 
 struct Intrinsics {
   int width = 0;   // px

@@ -1,8 +1,8 @@
 // The camera's pose over the floor, from points whose floor positions are known: the corners of
 // AprilTags laid on the floor (floor.yaml, the way Robotarium and RoboCup mark their fields) or
 // listed pixel/floor pairs.
-//   1. Perspective-n-point over all points with the calibrated intrinsics (OpenCV's IPPE for a
-//      plane when every point is on one plane, else its iterative solver), refined with
+//   1. The pixels undistorted with the camera model (any lens model), then perspective-n-point on
+//      the ideal pixels (OpenCV's SQPnP, for planar and non-planar points alike), refined with
 //      Levenberg-Marquardt on the reprojection error.
 //   2. Report, per point, the floor error: the pixel back-projected onto the point's plane
 //      (CameraModel::backproject), against its known floor position, in millimetres.

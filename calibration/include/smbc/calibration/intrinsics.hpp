@@ -3,8 +3,8 @@
 //      ChArUco (cv::aruco), or a grid of AprilTags (libapriltag: OpenCV has no such board), giving
 //      matched image points (OpenCV pixel-centre convention) and board points (m, z = 0).
 //   2. cv::calibrateCameraExtended for the chosen model (plumb_bob: 5 coefficients; rational: 8),
-//      with per-view RMS errors and the standard deviations of the intrinsics. (Fisheye lenses are
-//      not supported: the camera model has no fisheye projection yet.)
+//      with per-view RMS errors and the standard deviations of the intrinsics; cv::fisheye::calibrate
+//      for fisheye lenses (4 coefficients; OpenCV gives no standard deviations there: they read 0).
 //   3. Views whose error exceeds max(view_error_factor * median, min_view_error_px) are dropped,
 //      named, and the calibration repeated, while at least min_views remain (the worst view first,
 //      one per round: one bad view inflates its neighbours' errors).
