@@ -73,25 +73,30 @@ struct TagFrame {
   }
 };
 
-TagFrame tag_frame(const RobotState& r, int total_width, int width_at_border) {
+// A tag of `size` (at width_at_border) centred at `centre` on the plane z, its top row facing up_yaw.
+TagFrame tag_frame(const Vector2d& centre, double up_yaw, double size, const calibration::TagImage& t, double z) {
+  TagFrame f;
+  f.centre = centre;
+  f.up = Vector2d(std::cos(up_yaw), std::sin(up_yaw));
+  f.right = Vector2d(std::sin(up_yaw), -std::cos(up_yaw));
+  f.cell = size / t.width_at_border;
+  f.width = t.total_width;
+  f.z = z;
+  return f;
+}
+
+// The centre of a robot's tag on the floor: its offset turned with the robot.
+Vector2d tag_centre(const RobotState& r) {
   const double c = std::cos(r.pose.yaw), s = std::sin(r.pose.yaw);
   const Vector2d off = r.look.tag.offset;
-  const double a = r.pose.yaw + r.look.tag.yaw;
-  TagFrame f;
-  f.centre = Vector2d(r.pose.x + c * off.x() - s * off.y(), r.pose.y + s * off.x() + c * off.y());
-  f.up = Vector2d(std::cos(a), std::sin(a));
-  f.right = Vector2d(std::sin(a), -std::cos(a));
-  f.cell = r.look.tag.size / width_at_border;
-  f.width = total_width;
-  f.z = r.look.height;
-  return f;
+  return {r.pose.x + c * off.x() - s * off.y(), r.pose.y + s * off.x() + c * off.y()};
 }
 
 }  // namespace
 
 std::array<Vector3d, 4> tag_corners(const RobotState& robot) {
-  const TagFrame f = tag_frame(robot, 1, 1);
-  return calibration::tag_corners(f.centre, robot.pose.yaw + robot.look.tag.yaw, robot.look.tag.size, f.z);
+  return calibration::tag_corners(tag_centre(robot), robot.pose.yaw + robot.look.tag.yaw, robot.look.tag.size,
+                                  robot.look.height);
 }
 
 void validate_tag_fits(const RobotLook& look, double body_radius, const std::string& what) {
@@ -271,14 +276,7 @@ void Renderer::draw_scene(cv::Mat& img, const World& world, double t, std::span<
   // Tags laid on the floor (for calibrating the floor pose).
   for (const auto& ft : world.floor_tags.tags) {
     const calibration::TagImage& t = tag(TagSpec{world.floor_tags.family, ft.id, ft.size, {}, 0.0});
-    TagFrame f;
-    f.centre = ft.centre;
-    f.up = Vector2d(std::cos(ft.yaw), std::sin(ft.yaw));
-    f.right = Vector2d(std::sin(ft.yaw), -std::cos(ft.yaw));
-    f.cell = ft.size / t.width_at_border;
-    f.width = t.total_width;
-    f.z = 0.0;
-    cv_.tag(f, t);
+    cv_.tag(tag_frame(ft.centre, ft.yaw, ft.size, t, 0.0), t);
   }
 
   // Everything that stands up, far to near.
@@ -334,8 +332,9 @@ void Renderer::draw_scene(cv::Mat& img, const World& world, double t, std::span<
   for (const Item& it : items) {
     cv_.prism(it.outline, it.height, it.colour, cam);
     if (it.robot) {
-      const calibration::TagImage& t = tag(it.robot->look.tag);
-      cv_.tag(tag_frame(*it.robot, t.total_width, t.width_at_border), t);
+      const RobotState& r = *it.robot;
+      const calibration::TagImage& t = tag(r.look.tag);
+      cv_.tag(tag_frame(tag_centre(r), r.pose.yaw + r.look.tag.yaw, r.look.tag.size, t, r.look.height), t);
     }
   }
 }
