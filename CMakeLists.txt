@@ -1,7 +1,7 @@
 cmake_minimum_required(VERSION 3.25)
 project(smbc VERSION 0.1.0 LANGUAGES CXX)
 
-# Dependency direction (DESIGN.md): apps -> vision / sim / calibration -> control.
+# Dependency direction (DESIGN.md): apps -> vision / sim -> calibration / control -> core.
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
@@ -37,6 +37,7 @@ find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 
+add_subdirectory(core)
 add_subdirectory(control)
 add_subdirectory(calibration)
 add_subdirectory(vision)

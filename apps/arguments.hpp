@@ -3,7 +3,7 @@
 
 #include <string>
 
-#include "errors.hpp"
+#include "smbc/core/input_error.hpp"
 #include "smbc/sim/scenario.hpp"
 
 namespace smbc::apps {
@@ -12,7 +12,7 @@ namespace smbc::apps {
 inline void apply_controller_arg(sim::Scenario& sc, const std::string& name) {
   if (name.empty()) return;
   const auto kind = control::parse_controller_kind(name);
-  if (!kind) throw UsageError("argument --controller: must be smc, paper-literal or potential-field, got '" + name + "'");
+  if (!kind) core::fail_argument("--controller", "must be smc, paper-literal or potential-field, got '" + name + "'");
   sc.controller.kind = *kind;
 }
 

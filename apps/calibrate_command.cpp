@@ -9,14 +9,17 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
-#include "errors.hpp"
-#include "output.hpp"
+#include "smbc/core/input_error.hpp"
+#include "smbc/core/atomic_file.hpp"
 #include "smbc/calibration/floor_pose.hpp"
 #include "smbc/calibration/intrinsics.hpp"
 #include "smbc/calibration/tag_family.hpp"
 #include "smbc/vision/tag_detector.hpp"
 
 namespace smbc::apps {
+
+using core::AtomicFile;
+using core::make_output_dir;
 
 namespace fs = std::filesystem;
 
@@ -34,16 +37,16 @@ bool is_image(const fs::path& p) {
 }
 
 cv::Mat read_image(const fs::path& p, const char* arg) {
-  if (!fs::is_regular_file(p)) throw UsageError(std::string("argument ") + arg + ": no such file '" + p.string() + "'");
+  if (!fs::is_regular_file(p)) core::fail_argument(arg, "no such file '" + p.string() + "'");
   cv::Mat img = cv::imread(p.string(), cv::IMREAD_COLOR);
-  if (img.empty()) throw UsageError(std::string("argument ") + arg + ": '" + p.string() + "' is not a readable image");
+  if (img.empty()) core::fail_argument(arg, "'" + p.string() + "' is not a readable image");
   return img;
 }
 
 // One frame from a V4L2 camera (the first frames are dropped: auto exposure settles).
 cv::Mat grab(int camera) {
   cv::VideoCapture cap(camera, cv::CAP_V4L2);
-  if (!cap.isOpened()) throw UsageError("argument --camera: cannot open /dev/video" + std::to_string(camera));
+  if (!cap.isOpened()) core::fail_argument("--camera", "cannot open /dev/video" + std::to_string(camera));
   cv::Mat f;
   for (int i = 0; i < 10; ++i) cap.read(f);
   if (f.empty()) throw std::runtime_error("camera " + std::to_string(camera) + " gave no frame");
@@ -62,12 +65,12 @@ struct IntrinsicsOptions {
 
 void run_intrinsics(const IntrinsicsOptions& o) {
   const int sources = !o.src.images.empty() + !o.src.video.empty() + (o.src.camera >= 0);
-  if (sources != 1) throw UsageError("give exactly one of --images, --video, --camera");
+  if (sources != 1) core::fail_input("give exactly one of --images, --video, --camera");
   calibration::BoardSpec board;
   try {
     board = calibration::parse_board(o.board);
   } catch (const std::invalid_argument& e) {
-    throw UsageError(std::string("argument --board: ") + e.what());
+    core::fail_argument("--board", e.what());
   }
   calibration::IntrinsicsParams params;
   if (o.model == "plumb_bob") {
@@ -77,7 +80,7 @@ void run_intrinsics(const IntrinsicsOptions& o) {
   } else if (o.model == "fisheye") {
     params.model = calibration::DistortionModel::Fisheye;
   } else {
-    throw UsageError("argument --model: must be plumb_bob, rational or fisheye, got '" + o.model + "'");
+    core::fail_argument("--model", "must be plumb_bob, rational or fisheye, got '" + o.model + "'");
   }
 
   std::vector<calibration::BoardView> views;
@@ -89,7 +92,7 @@ void run_intrinsics(const IntrinsicsOptions& o) {
       size = img.size();
       first = img.clone();
     } else if (img.size() != size) {
-      throw UsageError("images of different sizes: '" + name + "' is " + std::to_string(img.cols) + "x" +
+      core::fail_input("images of different sizes: '" + name + "' is " + std::to_string(img.cols) + "x" +
                        std::to_string(img.rows) + ", the first was " + std::to_string(size.width) + "x" +
                        std::to_string(size.height));
     }
@@ -102,21 +105,21 @@ void run_intrinsics(const IntrinsicsOptions& o) {
     }
   };
   if (!o.src.images.empty()) {
-    if (!fs::is_directory(o.src.images)) throw UsageError("argument --images: no such folder '" + o.src.images + "'");
+    if (!fs::is_directory(o.src.images)) core::fail_argument("--images", "no such folder '" + o.src.images + "'");
     std::vector<fs::path> files;
     for (const auto& e : fs::directory_iterator(o.src.images))
       if (e.is_regular_file() && is_image(e.path())) files.push_back(e.path());
     std::sort(files.begin(), files.end());
-    if (files.empty()) throw UsageError("argument --images: no images in '" + o.src.images + "'");
+    if (files.empty()) core::fail_argument("--images", "no images in '" + o.src.images + "'");
     for (const auto& f : files) {
       const cv::Mat img = cv::imread(f.string(), cv::IMREAD_COLOR);
-      if (img.empty()) throw UsageError("argument --images: '" + f.string() + "' is not a readable image");
+      if (img.empty()) core::fail_argument("--images", "'" + f.string() + "' is not a readable image");
       add(img, f.filename().string());
     }
   } else if (!o.src.video.empty()) {
-    if (!fs::is_regular_file(o.src.video)) throw UsageError("argument --video: no such file '" + o.src.video + "'");
+    if (!fs::is_regular_file(o.src.video)) core::fail_argument("--video", "no such file '" + o.src.video + "'");
     cv::VideoCapture cap(o.src.video, cv::CAP_FFMPEG);
-    if (!cap.isOpened()) throw UsageError("argument --video: cannot decode '" + o.src.video + "'");
+    if (!cap.isOpened()) core::fail_argument("--video", "cannot decode '" + o.src.video + "'");
     cv::Mat f;
     for (int i = 0; cap.read(f); ++i)
       if (i % std::max(1, o.every) == 0) add(f, "frame " + std::to_string(i));
@@ -124,7 +127,7 @@ void run_intrinsics(const IntrinsicsOptions& o) {
     // A live camera: keep a view when the board is seen and has moved since the last kept view
     // (new coverage), and is still (no motion blur) over two frames.
     cv::VideoCapture cap(o.src.camera, cv::CAP_V4L2);
-    if (!cap.isOpened()) throw UsageError("argument --camera: cannot open /dev/video" + std::to_string(o.src.camera));
+    if (!cap.isOpened()) core::fail_argument("--camera", "cannot open /dev/video" + std::to_string(o.src.camera));
     cv::Mat f;
     std::vector<cv::Point2f> last_kept, previous;
     for (int i = 0; static_cast<int>(views.size()) < o.views && i < 30 * 600 && cap.read(f); ++i) {
@@ -166,13 +169,13 @@ void run_intrinsics(const IntrinsicsOptions& o) {
       }
     }
   }
-  if (views.empty()) throw UsageError("the board (" + o.board + ") was found in no view");
+  if (views.empty()) core::fail_input("the board (" + o.board + ") was found in no view");
 
   calibration::IntrinsicsResult r;
   try {
     r = calibration::calibrate_intrinsics(views, size, params);
   } catch (const std::exception& e) {  // too few views, inconsistent views: the input's fault
-    throw UsageError(e.what());
+    core::fail_input(e.what());
   }
   calibration::save_calibration_yaml({r.intrinsics, std::nullopt, r.rms}, o.out);
   if (!o.camera_info.empty()) calibration::save_camera_info(r.intrinsics, o.camera_info);
@@ -201,7 +204,7 @@ void run_intrinsics(const IntrinsicsOptions& o) {
   rep << "\nwrote " << o.out << (o.camera_info.empty() ? "" : " and " + o.camera_info) << "\n";
   std::cout << rep.str();
   if (!o.report.empty()) {
-    make_output_dir(o.report);
+    make_output_dir(o.report, "--report");
     AtomicFile txt(fs::path(o.report) / "report.txt");
     txt.stream() << rep.str();
     std::vector<uchar> cov, und;
@@ -226,16 +229,16 @@ calibration::CalibrationFile read_calibration(const std::string& file) {
   try {
     return calibration::load_calibration_yaml(file);
   } catch (const std::runtime_error& e) {
-    throw UsageError(e.what());
+    core::fail_input(e.what());
   }
 }
 
 // The floor image, which must be of the calibration's size.
 cv::Mat floor_image(const Source& s, const calibration::Intrinsics& k, const std::string& calib) {
-  if (!s.image.empty() == (s.camera >= 0)) throw UsageError("give exactly one of --image, --camera");
+  if (!s.image.empty() == (s.camera >= 0)) core::fail_input("give exactly one of --image, --camera");
   cv::Mat img = s.camera >= 0 ? grab(s.camera) : read_image(s.image, "--image");
   if (img.cols != k.width || img.rows != k.height)
-    throw UsageError("the image is " + std::to_string(img.cols) + "x" + std::to_string(img.rows) + " but " + calib +
+    core::fail_input("the image is " + std::to_string(img.cols) + "x" + std::to_string(img.rows) + " but " + calib +
                      " is for " + std::to_string(k.width) + "x" + std::to_string(k.height));
   return img;
 }
@@ -246,7 +249,7 @@ calibration::FloorFit fit_or_usage(Fit&& fit) {
   try {
     return fit();
   } catch (const std::runtime_error& e) {
-    throw UsageError(e.what());
+    core::fail_input(e.what());
   }
 }
 
@@ -257,7 +260,7 @@ std::vector<calibration::FloorCorrespondence> from_floor_tags(const cv::Mat& img
   try {
     tags = calibration::load_floor_tags(file);
   } catch (const std::runtime_error& e) {
-    throw UsageError(e.what());
+    core::fail_input(e.what());
   }
   vision::TagDetectorParams p;
   p.family = tags.family;
@@ -266,7 +269,7 @@ std::vector<calibration::FloorCorrespondence> from_floor_tags(const cv::Mat& img
   try {
     dets = vision::TagDetector(p).detect(img);
   } catch (const std::invalid_argument& e) {
-    throw UsageError(file + ": " + e.what());
+    core::fail_input(file + ": " + e.what());
   }
   std::vector<calibration::FloorCorrespondence> out;
   for (const auto& t : tags.tags) {
@@ -278,7 +281,7 @@ std::vector<calibration::FloorCorrespondence> from_floor_tags(const cv::Mat& img
     const auto c = calibration::tag_corners(t.centre, t.yaw, t.size, 0.0);
     for (int k = 0; k < 4; ++k) out.push_back({d->corners[k], c[k]});
   }
-  if (out.empty()) throw UsageError("none of the floor tags listed in " + file + " was seen in the image");
+  if (out.empty()) core::fail_input("none of the floor tags listed in " + file + " was seen in the image");
   return out;
 }
 
@@ -290,14 +293,14 @@ std::string ids(const std::vector<int>& v) {
 
 void run_floor(const FloorOptions& o) {
   const calibration::CalibrationFile cal = read_calibration(o.calib);
-  if (o.floor_tags.empty() == o.points.empty()) throw UsageError("give exactly one of --floor-tags, --points");
+  if (o.floor_tags.empty() == o.points.empty()) core::fail_input("give exactly one of --floor-tags, --points");
   std::vector<calibration::FloorCorrespondence> pts;
   std::vector<int> missing;
   if (!o.points.empty()) {
     try {
       pts = calibration::load_point_pairs(o.points);
     } catch (const std::runtime_error& e) {
-      throw UsageError(e.what());
+      core::fail_input(e.what());
     }
   } else {
     pts = from_floor_tags(floor_image(o.src, cal.intrinsics, o.calib), o.floor_tags, missing);
@@ -317,7 +320,7 @@ void run_check(const FloorOptions& o) {
     try {
       return calibration::load_camera_yaml(o.calib);
     } catch (const std::runtime_error& e) {
-      throw UsageError(e.what());
+      core::fail_input(e.what());
     }
   }();
   std::vector<int> missing;

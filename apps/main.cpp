@@ -3,15 +3,18 @@
 #include <CLI/CLI.hpp>
 #include <iostream>
 
-#include "errors.hpp"
 #include "calibrate_command.hpp"
 #include "sim_command.hpp"
 #include "synth_command.hpp"
-#include "smbc/sim/yaml_reader.hpp"
+#include "smbc/core/input_error.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"smbc: sliding-mode behaviour control for differential-drive robots"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("smbc ") + SMBC_VERSION);
+  app.footer(
+      "Exit codes: 0 the command completed (whatever a run's outcome); 1 a runtime failure; 2 bad input\n"
+      "(arguments or files): one line 'smbc: error: FILE: key 'KEY': PROBLEM' or 'argument ARG: PROBLEM'.");
   smbc::apps::add_sim_command(app);
   smbc::apps::add_synth_commands(app);
   smbc::apps::add_calibrate_command(app);
@@ -22,10 +25,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     std::cerr << "smbc: error: " << e.what() << "\n";
     return 2;
-  } catch (const smbc::sim::ConfigError& e) {
-    std::cerr << "smbc: error: " << e.what() << "\n";
-    return 2;
-  } catch (const smbc::apps::UsageError& e) {
+  } catch (const smbc::core::InputError& e) {
     std::cerr << "smbc: error: " << e.what() << "\n";
     return 2;
   } catch (const std::exception& e) {

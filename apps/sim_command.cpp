@@ -9,13 +9,16 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "arguments.hpp"
-#include "errors.hpp"
-#include "output.hpp"
-#include "smbc/control/angle.hpp"
+#include "smbc/core/input_error.hpp"
+#include "smbc/core/atomic_file.hpp"
+#include "smbc/core/angle.hpp"
 #include "smbc/sim/simulation.hpp"
 #include "smbc/sim/trajectory_plot.hpp"
 
 namespace smbc::apps {
+
+using core::AtomicFile;
+using core::make_output_dir;
 
 namespace {
 
@@ -43,18 +46,18 @@ void run_sim(const SimOptions& o) {
   apply_controller_arg(sc, o.controller);
   if (!o.start.empty()) {
     if (o.start.size() != 3 || !std::isfinite(o.start[0]) || !std::isfinite(o.start[1]) || !std::isfinite(o.start[2]))
-      throw UsageError("argument --start: expected x,y,yaw_deg (three finite numbers)");
-    sc.robots[0].start = {o.start[0], o.start[1], control::wrap_angle(control::deg_to_rad(o.start[2]))};
-    sc.robots[0].start_key = "--start";
+      core::fail_argument("--start", "expected x,y,yaw_deg (three finite numbers)");
+    sc.robots[0].start = {o.start[0], o.start[1], core::wrap_angle(core::deg_to_rad(o.start[2]))};
+    sc.robots[0].start_from.argument = "--start";
   }
   if (!o.goal.empty()) {
     if (o.goal.size() != 2 || !std::isfinite(o.goal[0]) || !std::isfinite(o.goal[1]))
-      throw UsageError("argument --goal: expected x,y (two finite numbers)");
+      core::fail_argument("--goal", "expected x,y (two finite numbers)");
     sc.robots[0].goal = {o.goal[0], o.goal[1]};
-    sc.robots[0].goal_key = "--goal";
+    sc.robots[0].goal_from.argument = "--goal";
   }
   if (o.seed) {
-    if (*o.seed < 0) throw UsageError("argument --seed: must not be negative");
+    if (*o.seed < 0) core::fail_argument("--seed", "must not be negative");
     sc.seed = static_cast<std::uint64_t>(*o.seed);
   }
   sim::validate_scenario(sc);
@@ -144,7 +147,7 @@ std::string sweep(const sim::Scenario& base, bool noisy) {
         sim::Scenario sc = base;
         sc.seed = seed;
         sc.robots[0].start.y += dy;
-        sc.robots[0].start.yaw = control::wrap_angle(sc.robots[0].start.yaw + control::deg_to_rad(dyaw));
+        sc.robots[0].start.yaw = core::wrap_angle(sc.robots[0].start.yaw + core::deg_to_rad(dyaw));
         if (noisy) {
           sc.sensor.noise_std = 0.01;
           sc.sensor.dropout = 0.05;
@@ -152,7 +155,7 @@ std::string sweep(const sim::Scenario& base, bool noisy) {
         }
         try {
           sim::validate_scenario(sc);
-        } catch (const sim::ConfigError&) {
+        } catch (const core::InputError&) {
           continue;
         }
         const sim::SimResult r = sim::Simulation(sc).run();
@@ -217,7 +220,7 @@ void add_sim_command(CLI::App& app) {
   cmp->add_flag("--perturb", *perturb, "Instead of one run each, count arrivals over 9 perturbed starts");
   cmp->add_flag("--noise", *noisy, "With --perturb: add sensor and plant noise, two seeds per start");
   cmp->callback([=] {
-    if (*noisy && !*perturb) throw UsageError("argument --noise: needs --perturb");
+    if (*noisy && !*perturb) core::fail_argument("--noise", "needs --perturb");
     run_compare(*files, *out, *perturb, *noisy);
   });
 }

@@ -14,14 +14,17 @@
 #include <yaml-cpp/yaml.h>
 
 #include "arguments.hpp"
-#include "errors.hpp"
-#include "output.hpp"
+#include "smbc/core/input_error.hpp"
+#include "smbc/core/atomic_file.hpp"
 #include "smbc/calibration/tag_family.hpp"
-#include "smbc/control/angle.hpp"
+#include "smbc/core/angle.hpp"
 #include "smbc/sim/renderer.hpp"
 #include "smbc/sim/simulation.hpp"
 
 namespace smbc::apps {
+
+using core::AtomicFile;
+using core::make_output_dir;
 
 namespace fs = std::filesystem;
 
@@ -40,9 +43,9 @@ struct SynthOptions {
 cv::Size parse_size(const std::string& s) {
   std::smatch m;
   if (!std::regex_match(s, m, std::regex(R"((\d{1,5})x(\d{1,5}))")))
-    throw UsageError("argument --size: expected WIDTHxHEIGHT, e.g. 1280x720, got '" + s + "'");
+    core::fail_argument("--size", "expected WIDTHxHEIGHT, e.g. 1280x720, got '" + s + "'");
   const int w = std::stoi(m[1]), h = std::stoi(m[2]);
-  if (w < 16 || h < 16 || w > 8192 || h > 8192) throw UsageError("argument --size: each side must be 16..8192 px");
+  if (w < 16 || h < 16 || w > 8192 || h > 8192) core::fail_argument("--size", "each side must be 16..8192 px");
   return {w, h};
 }
 
@@ -132,9 +135,9 @@ std::string relocated_scenario(const fs::path& file, const fs::path& out_dir) {
 void run_synth(const SynthOptions& o) {
   sim::Scenario sc = sim::load_scenario(o.scenario);
   apply_controller_arg(sc, o.controller);
-  if (!(o.fps > 0.0 && o.fps <= 240.0)) throw UsageError("argument --fps: must be in (0, 240]");
-  if (o.format != "mp4" && o.format != "png") throw UsageError("argument --format: must be mp4 or png, got '" + o.format + "'");
-  if (o.duration < 0.0) throw UsageError("argument --duration: must not be negative");
+  if (!(o.fps > 0.0 && o.fps <= 240.0)) core::fail_argument("--fps", "must be in (0, 240]");
+  if (o.format != "mp4" && o.format != "png") core::fail_argument("--format", "must be mp4 or png, got '" + o.format + "'");
+  if (o.duration < 0.0) core::fail_argument("--duration", "must not be negative");
   if (o.duration > 0.0) sc.duration = o.duration;
   const std::optional<cv::Size> size = o.size.empty() ? std::nullopt : std::optional<cv::Size>(parse_size(o.size));
   const calibration::CameraModel camera = sim::scenario_camera(sc, size);
@@ -217,32 +220,32 @@ std::vector<int> parse_ids(const std::string& s) {
   while (std::getline(ss, part, ',')) {
     if (std::regex_match(part, m, std::regex(R"((\d{1,6})-(\d{1,6}))"))) {
       const int a = std::stoi(m[1]), b = std::stoi(m[2]);
-      if (b < a) throw UsageError("argument --ids: range '" + part + "' runs backwards");
+      if (b < a) core::fail_argument("--ids", "range '" + part + "' runs backwards");
       for (int i = a; i <= b; ++i) ids.push_back(i);
     } else if (std::regex_match(part, std::regex(R"(\d{1,6})"))) {
       ids.push_back(std::stoi(part));
     } else {
-      throw UsageError("argument --ids: expected ids like 0-9 or 1,4,7, got '" + part + "'");
+      core::fail_argument("--ids", "expected ids like 0-9 or 1,4,7, got '" + part + "'");
     }
   }
-  if (ids.empty()) throw UsageError("argument --ids: no ids given");
+  if (ids.empty()) core::fail_argument("--ids", "no ids given");
   return ids;
 }
 
 // A printable tag: the pattern with a one-cell white quiet border, on a white page with the family,
 // id and printed size in the margin. Pixels per cell are whole, so the printed size is exact at `dpi`.
 void run_tags(const TagsOptions& o) {
-  if (!(o.size_mm > 0.0 && o.size_mm <= 2000.0)) throw UsageError("argument --size-mm: must be in (0, 2000]");
-  if (o.dpi < 50 || o.dpi > 2400) throw UsageError("argument --dpi: must be 50..2400");
+  if (!(o.size_mm > 0.0 && o.size_mm <= 2000.0)) core::fail_argument("--size-mm", "must be in (0, 2000]");
+  if (o.dpi < 50 || o.dpi > 2400) core::fail_argument("--dpi", "must be 50..2400");
   std::vector<int> ids = parse_ids(o.ids);
   int codes = 0;
   try {
     codes = calibration::tag_family_size(o.family);
   } catch (const std::invalid_argument& e) {
-    throw UsageError(std::string("argument --family: ") + e.what());
+    core::fail_argument("--family", e.what());
   }
   for (int id : ids)
-    if (id >= codes) throw UsageError("argument --ids: " + o.family + " has ids 0.." + std::to_string(codes - 1) + ", got " + std::to_string(id));
+    if (id >= codes) core::fail_argument("--ids", o.family + " has ids 0.." + std::to_string(codes - 1) + ", got " + std::to_string(id));
   make_output_dir(o.out);
   std::vector<std::unique_ptr<AtomicFile>> files;
   for (int id : ids) {

@@ -15,5 +15,6 @@ file(GLOB SMBC_CALIBRATION_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}
 add_library(smbc_calibration ${SMBC_CALIBRATION_SOURCES})
 add_library(smbc::calibration ALIAS smbc_calibration)
 target_include_directories(smbc_calibration PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(smbc_calibration PUBLIC smbc::control Eigen3::Eigen
-                      PRIVATE opencv_core opencv_calib3d opencv_aruco opencv_imgproc yaml-cpp smbc::apriltag smbc_warnings)
+# Public headers use Eigen and cv::Mat / cv::Size (intrinsics.hpp); the rest is private.
+target_link_libraries(smbc_calibration PUBLIC smbc::core Eigen3::Eigen opencv_core
+                      PRIVATE opencv_calib3d opencv_aruco opencv_imgproc yaml-cpp smbc::apriltag smbc_warnings)

@@ -1,6 +1,6 @@
 # One test file per source file, under tests/MODULE/. Labels: the module's name.
 include(GoogleTest)
-foreach(module control calibration vision sim apps)
+foreach(module core control calibration vision sim apps)
   file(GLOB SMBC_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*_test.cpp)
   if(NOT SMBC_TEST_SOURCES)
     continue()

@@ -23,18 +23,12 @@
 #include <system_error>
 
 #include "smbc/calibration/camera_model.hpp"
+#include "smbc/core/format.hpp"
 
 namespace smbc::calibration {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string num(double v) {
-  std::ostringstream s;
-  s.precision(10);
-  s << v;
-  return s.str();
-}
 
 [[noreturn]] void fail(const fs::path& file, const std::string& key, const std::string& what) {
   throw std::runtime_error(file.string() + ": key '" + key + "': " + what);
@@ -85,16 +79,16 @@ Intrinsics make_intrinsics(const fs::path& file, int width, int height, const st
                            const std::vector<double>& dist, DistortionModel model, const std::string& dist_key) {
   const std::string km = "camera_matrix";
   for (double v : K) {
-    if (!std::isfinite(v)) fail(file, km, "must be finite, got " + num(v));
+    if (!std::isfinite(v)) fail(file, km, "must be finite, got " + core::format_number(v));
   }
-  if (!(K[0] > 0.0)) fail(file, km, "fx (element 0,0) must be positive, got " + num(K[0]));
-  if (!(K[4] > 0.0)) fail(file, km, "fy (element 1,1) must be positive, got " + num(K[4]));
-  if (std::abs(K[1]) > 1e-9 * K[0]) fail(file, km, "skew (element 0,1) must be 0, got " + num(K[1]));
+  if (!(K[0] > 0.0)) fail(file, km, "fx (element 0,0) must be positive, got " + core::format_number(K[0]));
+  if (!(K[4] > 0.0)) fail(file, km, "fy (element 1,1) must be positive, got " + core::format_number(K[4]));
+  if (std::abs(K[1]) > 1e-9 * K[0]) fail(file, km, "skew (element 0,1) must be 0, got " + core::format_number(K[1]));
   if (K[3] != 0.0 || K[6] != 0.0 || K[7] != 0.0 || K[8] != 1.0) {
     fail(file, km, "must have the form [fx 0 cx; 0 fy cy; 0 0 1]");
   }
   for (std::size_t i = 0; i < dist.size(); ++i) {
-    if (!std::isfinite(dist[i])) fail(file, dist_key, "coefficient " + std::to_string(i) + " must be finite, got " + num(dist[i]));
+    if (!std::isfinite(dist[i])) fail(file, dist_key, "coefficient " + std::to_string(i) + " must be finite, got " + core::format_number(dist[i]));
   }
   Intrinsics k;
   k.width = width;
@@ -145,7 +139,7 @@ cv::Mat cv_matrix(const cv::FileStorage& fs, const fs::path& file, const char* k
   m.convertTo(d, CV_64F);
   for (int r = 0; r < d.rows; ++r) {
     for (int c = 0; c < d.cols; ++c) {
-      if (!std::isfinite(d.at<double>(r, c))) fail(file, key, "must be finite, got " + num(d.at<double>(r, c)));
+      if (!std::isfinite(d.at<double>(r, c))) fail(file, key, "must be finite, got " + core::format_number(d.at<double>(r, c)));
     }
   }
   return d;
@@ -203,9 +197,9 @@ CalibrationFile load_calibration_yaml(const fs::path& file) {
     for (int c = 0; c < 3; ++c) R(r, c) = Rm.at<double>(r, c);
   }
   const double orth = (R.transpose() * R - Eigen::Matrix3d::Identity()).norm();
-  if (orth > 1e-6) fail(file, "camera_from_world_rotation", "must be a rotation matrix: |R^T R - I| = " + num(orth));
+  if (orth > 1e-6) fail(file, "camera_from_world_rotation", "must be a rotation matrix: |R^T R - I| = " + core::format_number(orth));
   if (R.determinant() < 0.0) {
-    fail(file, "camera_from_world_rotation", "must be a rotation matrix: determinant is " + num(R.determinant()) + ", not +1");
+    fail(file, "camera_from_world_rotation", "must be a rotation matrix: determinant is " + core::format_number(R.determinant()) + ", not +1");
   }
 
   const cv::Mat tm = cv_matrix(store, file, "camera_from_world_translation", "3x1");
@@ -331,7 +325,7 @@ std::vector<double> ros_matrix(const YAML::Node& root, const fs::path& file, con
     } catch (const YAML::Exception&) {
       fail(file, k + ".data", "element " + std::to_string(i) + " must be a number");
     }
-    if (!std::isfinite(x)) fail(file, k + ".data", "element " + std::to_string(i) + " must be finite, got " + num(x));
+    if (!std::isfinite(x)) fail(file, k + ".data", "element " + std::to_string(i) + " must be finite, got " + core::format_number(x));
     v.push_back(x);
   }
   return v;

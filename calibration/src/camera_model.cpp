@@ -16,6 +16,8 @@
 //      z = h at s = (h - C.z) / d.z, kept if s > 0.
 // Written out here rather than calling OpenCV per point: the renderer projects many points.
 #include "smbc/calibration/camera_model.hpp"
+#include "smbc/core/format.hpp"
+#include "smbc/core/input_error.hpp"
 
 #include <array>
 #include <cmath>
@@ -27,15 +29,8 @@
 namespace smbc::calibration {
 namespace {
 
-std::string num(double v) {
-  std::ostringstream s;
-  s.precision(10);
-  s << v;
-  return s.str();
-}
-
 [[noreturn]] void invalid(const std::string& key, const std::string& what) {
-  throw std::invalid_argument("camera." + key + ": " + what);
+  throw core::InputError::quantity("camera." + key, what);
 }
 
 double deg(double rad) { return rad * 180.0 / std::numbers::pi; }
@@ -59,7 +54,7 @@ void check_distortion(DistortionModel model, const std::vector<double>& d) {
                               std::to_string(d.size()));
   }
   for (std::size_t i = 0; i < d.size(); ++i) {
-    if (!std::isfinite(d[i])) invalid("distortion", "coefficient " + std::to_string(i) + " must be finite, got " + num(d[i]));
+    if (!std::isfinite(d[i])) invalid("distortion", "coefficient " + std::to_string(i) + " must be finite, got " + core::format_number(d[i]));
   }
 }
 
@@ -149,12 +144,12 @@ Eigen::Vector2d undistort_normalised(const Lens& lens, const Eigen::Vector2d& pd
 }
 
 void check_pose(const Eigen::Isometry3d& T) {
-  if (!T.matrix().allFinite()) throw std::invalid_argument("camera_from_world: must be finite");
+  if (!T.matrix().allFinite()) throw core::InputError::quantity("camera_from_world", "must be finite");
   const Eigen::Matrix3d R = T.linear();
   const double err = (R.transpose() * R - Eigen::Matrix3d::Identity()).norm();
   if (err > 1e-6 || R.determinant() < 0.0) {
-    throw std::invalid_argument("camera_from_world: rotation must be orthonormal with determinant +1 (|R^T R - I| = " +
-                                num(err) + ", det = " + num(R.determinant()) + ")");
+    throw core::InputError::quantity("camera_from_world", "rotation must be orthonormal with determinant +1 (|R^T R - I| = " +
+                                core::format_number(err) + ", det = " + core::format_number(R.determinant()) + ")");
   }
 }
 
@@ -175,10 +170,10 @@ std::size_t distortion_count(DistortionModel m) {
 void validate(const Intrinsics& k) {
   if (k.width <= 0) invalid("width", "must be positive, got " + std::to_string(k.width));
   if (k.height <= 0) invalid("height", "must be positive, got " + std::to_string(k.height));
-  if (!std::isfinite(k.fx) || k.fx <= 0.0) invalid("fx", "must be positive, got " + num(k.fx));
-  if (!std::isfinite(k.fy) || k.fy <= 0.0) invalid("fy", "must be positive, got " + num(k.fy));
-  if (!std::isfinite(k.cx)) invalid("cx", "must be finite, got " + num(k.cx));
-  if (!std::isfinite(k.cy)) invalid("cy", "must be finite, got " + num(k.cy));
+  if (!std::isfinite(k.fx) || k.fx <= 0.0) invalid("fx", "must be positive, got " + core::format_number(k.fx));
+  if (!std::isfinite(k.fy) || k.fy <= 0.0) invalid("fy", "must be positive, got " + core::format_number(k.fy));
+  if (!std::isfinite(k.cx)) invalid("cx", "must be finite, got " + core::format_number(k.cx));
+  if (!std::isfinite(k.cy)) invalid("cy", "must be finite, got " + core::format_number(k.cy));
   check_distortion(k.model, k.distortion);
 }
 
@@ -189,13 +184,13 @@ CameraModel::CameraModel(const Intrinsics& k, const Eigen::Isometry3d& camera_fr
 }
 
 CameraModel CameraModel::from_rig(const OverheadRig& rig) {
-  if (!std::isfinite(rig.height) || rig.height <= 0.0) invalid("height", "must be positive, got " + num(rig.height));
+  if (!std::isfinite(rig.height) || rig.height <= 0.0) invalid("height", "must be positive, got " + core::format_number(rig.height));
   if (!std::isfinite(rig.tilt) || rig.tilt < 0.0 || rig.tilt >= std::numbers::pi / 2.0) {
-    invalid("tilt_deg", "must be in [0, 90), got " + num(deg(rig.tilt)));
+    invalid("tilt_deg", "must be in [0, 90), got " + core::format_number(deg(rig.tilt)));
   }
-  if (!std::isfinite(rig.yaw)) invalid("yaw_deg", "must be finite, got " + num(deg(rig.yaw)));
+  if (!std::isfinite(rig.yaw)) invalid("yaw_deg", "must be finite, got " + core::format_number(deg(rig.yaw)));
   if (!std::isfinite(rig.hfov) || rig.hfov <= 0.0 || rig.hfov >= std::numbers::pi) {
-    invalid("hfov_deg", "must be in (0, 180), got " + num(deg(rig.hfov)));
+    invalid("hfov_deg", "must be in (0, 180), got " + core::format_number(deg(rig.hfov)));
   }
   if (rig.width <= 0) invalid("width", "must be positive, got " + std::to_string(rig.width));
   if (rig.height_px <= 0) invalid("height_px", "must be positive, got " + std::to_string(rig.height_px));

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "smbc/control/angle.hpp"
+#include "smbc/core/angle.hpp"
 
 namespace smbc::control {
 
@@ -20,7 +20,7 @@ double avoidance_weight(double theta_ba, WeightShape shape) {
 }
 
 double velocity_force_angle(double heading, const Vec2& f_obs) {
-  return std::abs(wrap_angle(std::atan2(f_obs.y(), f_obs.x()) - heading));
+  return std::abs(core::wrap_angle(std::atan2(f_obs.y(), f_obs.x()) - heading));
 }
 
 void arbitration_weights(std::span<const BehaviourOutput> outputs, std::span<double> weights) {
@@ -34,7 +34,7 @@ void arbitration_weights(std::span<const BehaviourOutput> outputs, std::span<dou
 double arbitrate(double heading, std::span<const BehaviourOutput> outputs, std::span<const double> weights) {
   double phi_ref = heading;
   for (std::size_t i = 0; i < outputs.size(); ++i) phi_ref += weights[i] * weights[i] * outputs[i].dphi;
-  return wrap_angle(phi_ref);
+  return core::wrap_angle(phi_ref);
 }
 
 }  // namespace smbc::control

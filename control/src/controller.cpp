@@ -5,9 +5,10 @@
 #include <stdexcept>
 #include <string>
 
-#include "smbc/control/angle.hpp"
+#include "smbc/core/angle.hpp"
 #include "smbc/control/arbitration.hpp"
 #include "smbc/control/potential_field.hpp"
+#include "smbc/core/input_error.hpp"
 
 namespace smbc::control {
 
@@ -33,7 +34,7 @@ std::string_view to_string(ControllerKind kind) {
 namespace {
 
 void require(bool ok, const char* name, const char* what, double value) {
-  if (!ok) throw std::invalid_argument(std::string(name) + ": " + what + ", got " + std::to_string(value));
+  if (!ok) throw core::InputError::quantity(name, std::string(what) + ", got " + std::to_string(value));
 }
 void positive(const char* name, double v) { require(std::isfinite(v) && v > 0.0, name, "must be a positive number", v); }
 void non_negative(const char* name, double v) {
@@ -61,9 +62,9 @@ void validate(const ControllerParams& p, const RobotConfig& r) {
   non_negative("controller.stop_margin", p.oa.stop_margin);
   require(p.oa.d_safe > r.body_radius + p.oa.stop_margin, "controller.d_safe",
           "must exceed robot.body_radius + controller.stop_margin", p.oa.d_safe);
-  non_negative("controller.gamma_max_deg", rad_to_deg(p.oa.gamma_max));
+  non_negative("controller.gamma_max_deg", core::rad_to_deg(p.oa.gamma_max));
   require(p.oa.gamma_max <= std::numbers::pi / 2.0, "controller.gamma_max_deg", "must be at most 90",
-          rad_to_deg(p.oa.gamma_max));
+          core::rad_to_deg(p.oa.gamma_max));
   positive("controller.v_max", p.velocity.v_max);
   require(p.velocity.v_max <= r.max_wheel_speed, "controller.v_max", "must not exceed robot.max_wheel_speed",
           p.velocity.v_max);

@@ -2,14 +2,14 @@
 
 #include <cmath>
 
-#include "smbc/control/angle.hpp"
+#include "smbc/core/angle.hpp"
 
 namespace smbc::control {
 
 GoalErrors goal_errors(const Pose2& pose, const Vec2& goal, double k_att) {
   const Vec2 f = attractive_force(pose.position(), goal, k_att);
   const double mag = f.norm();
-  const double theta = wrap_angle(pose.yaw - std::atan2(f.y(), f.x()));
+  const double theta = core::wrap_angle(pose.yaw - std::atan2(f.y(), f.x()));
   // Eq. 17 and 19: G_r_ref = |F|, G_phi_ref = 0.
   return {theta, mag - mag * std::cos(theta), 0.0 - mag * std::sin(theta)};
 }
@@ -22,7 +22,7 @@ BehaviourOutput DriveToGoal::step(const Perception& in) {
   r_ = {u_r, g.e_r};
   phi_ = {u_phi, g.e_phi};
   const double theta_dtg = heading_from_force_rates(u_r, u_phi, g.theta);  // eq. 21
-  return {wrap_half(theta_dtg - g.theta), 1.0};
+  return {core::wrap_half(theta_dtg - g.theta), 1.0};
 }
 
 }  // namespace smbc::control

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "smbc/control/angle.hpp"
+#include "smbc/core/angle.hpp"
 
 namespace smbc::control {
 
@@ -50,7 +50,7 @@ WheelSpeeds MotionController::step(const Pose2& pose, double v_ref, double phi_r
   const double e_phi = -e.x() * s + e.y() * c;
   // Eq. 4 (lost; our reading, see the file comment).
   const double sigma_r = e_r;
-  const double sigma_phi = wrap_angle(phi_ref + std::atan2(e_phi, params_.lookahead) - pose.yaw);
+  const double sigma_phi = core::wrap_angle(phi_ref + std::atan2(e_phi, params_.lookahead) - pose.yaw);
 
   // Eq. 7 with the b of eq. 5: r_dot = u1/2, phi_dot = u2/L.
   const WheelControls u{smc_step(u1_, sigma_r, 0.5, params_.d_r, dt),

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "smbc/control/angle.hpp"
+#include "smbc/core/angle.hpp"
 
 namespace smbc::control {
 
@@ -22,7 +22,7 @@ BehaviourOutput ObstacleAvoidance::step(const Perception& in) {
   }
   const double phi = in.pose.yaw;
   const double theta_obs = std::atan2(-obs.force.y(), -obs.force.x());
-  const double theta = wrap_angle(phi - theta_obs);  // eq. 12
+  const double theta = core::wrap_angle(phi - theta_obs);  // eq. 12
 
   const double sin_theta = std::sin(theta);
   if (std::abs(sin_theta) > params_.side_hysteresis || side_ == 0) {
@@ -32,7 +32,7 @@ BehaviourOutput ObstacleAvoidance::step(const Perception& in) {
       // Dead ahead: keep the obstacle on the side that leaves the robot turned toward the goal.
       // s = +1 puts the obstacle on the right, i.e. turns the robot left of theta_obs.
       const Vec2 g = in.goal - in.pose.position();
-      side_ = wrap_angle(std::atan2(g.y(), g.x()) - theta_obs) >= 0.0 ? 1 : -1;
+      side_ = core::wrap_angle(std::atan2(g.y(), g.x()) - theta_obs) >= 0.0 ? 1 : -1;
     }
   }
 
@@ -53,7 +53,7 @@ BehaviourOutput ObstacleAvoidance::step(const Perception& in) {
   const double theta_oa = heading_from_force_rates(u_r, u_phi, theta);  // eq. 16
 
   const double a = avoidance_weight(velocity_force_angle(phi, obs.force), params_.weight);  // eq. 22
-  return {wrap_half(theta_oa - theta), std::max(a, p)};
+  return {core::wrap_half(theta_oa - theta), std::max(a, p)};
 }
 
 }  // namespace smbc::control

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "smbc/control/angle.hpp"
+#include "smbc/core/angle.hpp"
 
 namespace smbc::control {
 
@@ -26,7 +26,7 @@ Pose2 integrate_pose(const Pose2& q, const BodyVelocity& vel, double dt) {
     dx = r * (std::sin(q.yaw + dyaw) - std::sin(q.yaw));
     dy = -r * (std::cos(q.yaw + dyaw) - std::cos(q.yaw));
   }
-  return {q.x + dx, q.y + dy, wrap_angle(q.yaw + dyaw)};
+  return {q.x + dx, q.y + dy, core::wrap_angle(q.yaw + dyaw)};
 }
 
 }  // namespace smbc::control

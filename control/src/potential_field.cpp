@@ -2,14 +2,14 @@
 
 #include <cmath>
 
-#include "smbc/control/angle.hpp"
+#include "smbc/core/angle.hpp"
 
 namespace smbc::control {
 
 double potential_field_dphi(double heading, const Vec2& f_atr, const Vec2& f_obs) {
   const Vec2 f = f_atr + f_obs;
   if (f.squaredNorm() == 0.0) return 0.0;
-  return wrap_angle(std::atan2(f.y(), f.x()) - heading);
+  return core::wrap_angle(std::atan2(f.y(), f.x()) - heading);
 }
 
 BehaviourOutput PotentialField::step(const Perception& in) {

@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-#include "smbc/control/angle.hpp"
+#include "smbc/core/angle.hpp"
 
 namespace smbc::sim {
 
@@ -24,7 +24,7 @@ control::WheelSpeeds DiffDrive::step(const control::WheelSpeeds& command, double
 control::Pose2 DiffDrive::measured_pose(std::mt19937_64& rng) const {
   if (noise_.pose_std <= 0.0) return pose_;
   std::normal_distribution<double> n(0.0, noise_.pose_std);
-  return {pose_.x + n(rng), pose_.y + n(rng), control::wrap_angle(pose_.yaw + n(rng) / robot_.axle_length)};
+  return {pose_.x + n(rng), pose_.y + n(rng), core::wrap_angle(pose_.yaw + n(rng) / robot_.axle_length)};
 }
 
 }  // namespace smbc::sim

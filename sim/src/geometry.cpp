@@ -9,7 +9,9 @@
 #include <stdexcept>
 #include <string>
 
-#include "smbc/control/grid.hpp"
+#include "smbc/core/grid.hpp"
+#include "smbc/core/format.hpp"
+#include "smbc/core/input_error.hpp"
 
 namespace smbc::sim {
 namespace {
@@ -24,12 +26,6 @@ template <class... Ts>
 Overloaded(Ts...) -> Overloaded<Ts...>;
 
 double cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
-
-std::string num(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
 
 // Rotation by -yaw: floor frame to the box's frame (about its centre).
 Vec2 to_box_frame(const Box& b, const Vec2& v) {
@@ -98,30 +94,30 @@ std::optional<double> polygon_cast(const Polygon& poly, const Vec2& o, const Vec
 void validate(const Shape& shape) {
   std::visit(Overloaded{
                  [](const Circle& c) {
-                   if (!c.center.allFinite()) throw std::invalid_argument("circle.center: must be finite");
+                   if (!c.center.allFinite()) throw core::InputError::quantity("circle.center", "must be finite");
                    if (!std::isfinite(c.radius) || c.radius <= 0.0)
-                     throw std::invalid_argument("circle.radius: must be positive, got " + num(c.radius));
+                     throw core::InputError::quantity("circle.radius", "must be positive, got " + core::format_number(c.radius));
                  },
                  [](const Box& b) {
-                   if (!b.center.allFinite()) throw std::invalid_argument("box.center: must be finite");
+                   if (!b.center.allFinite()) throw core::InputError::quantity("box.center", "must be finite");
                    if (!b.size.allFinite() || b.size.x() <= 0.0 || b.size.y() <= 0.0)
-                     throw std::invalid_argument("box.size: must be positive, got [" + num(b.size.x()) + ", " +
-                                                 num(b.size.y()) + "]");
-                   if (!std::isfinite(b.yaw)) throw std::invalid_argument("box.yaw: must be finite");
+                     throw core::InputError::quantity("box.size", "must be positive, got [" + core::format_number(b.size.x()) + ", " +
+                                                 core::format_number(b.size.y()) + "]");
+                   if (!std::isfinite(b.yaw)) throw core::InputError::quantity("box.yaw", "must be finite");
                  },
                  [](const Polygon& p) {
                    if (p.points.size() < 3)
-                     throw std::invalid_argument("polygon.points: must have at least 3 points, got " +
+                     throw core::InputError::quantity("polygon.points", "must have at least 3 points, got " +
                                                  std::to_string(p.points.size()));
                    for (const auto& q : p.points)
-                     if (!q.allFinite()) throw std::invalid_argument("polygon.points: must be finite");
+                     if (!q.allFinite()) throw core::InputError::quantity("polygon.points", "must be finite");
                  },
              },
              shape);
 }
 
 std::optional<double> cast_ray(const Aabb& box, Vec2 origin, Vec2 unit_dir, double max_range) {
-  const auto clip = control::clip_ray_to_box(box.min, box.max, origin, unit_dir, max_range);
+  const auto clip = core::clip_ray_to_box(box.min, box.max, origin, unit_dir, max_range);
   if (!clip) return std::nullopt;
   return clip->t_enter;
 }
@@ -149,7 +145,7 @@ std::optional<double> cast_ray(const Shape& shape, Vec2 origin, Vec2 unit_dir, d
                         },
                         [&](const Box& b) -> std::optional<double> {
                           const Vec2 half = 0.5 * b.size;
-                          const auto clip = control::clip_ray_to_box(-half, half, to_box_frame(b, origin - b.center),
+                          const auto clip = core::clip_ray_to_box(-half, half, to_box_frame(b, origin - b.center),
                                                                      to_box_frame(b, unit_dir), max_range);
                           if (!clip) return std::nullopt;
                           return clip->t_enter;

@@ -76,7 +76,7 @@ bool negate_flag(const MapFile& f, const YAML::Node& root) {
 
 }  // namespace
 
-control::OccupancyGrid load_ros_map(const fs::path& yaml_file) {
+core::OccupancyGrid load_ros_map(const fs::path& yaml_file) {
   const MapFile f(yaml_file);
 
   // 1. The YAML keys.
@@ -145,7 +145,7 @@ control::OccupancyGrid load_ros_map(const fs::path& yaml_file) {
   const int colour_channels = channels == 4 ? 3 : channels == 2 ? 1 : channels;
 
   // 3 and 4. Threshold, flipping the rows.
-  control::OccupancyGrid grid;
+  core::OccupancyGrid grid;
   grid.origin_x = origin_x;
   grid.origin_y = origin_y;
   grid.resolution = resolution;

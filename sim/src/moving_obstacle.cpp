@@ -1,5 +1,7 @@
 // Constant-speed motion along waypoints; the algorithm is described in moving_obstacle.hpp.
 #include "smbc/sim/moving_obstacle.hpp"
+#include "smbc/core/format.hpp"
+#include "smbc/core/input_error.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -15,15 +17,9 @@ struct State {
   Vec2 velocity;
 };
 
-std::string num(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
-
 State state_at(const MovingObstacle& ob, double t) {
   const auto& path = ob.path;
-  if (path.empty()) throw std::invalid_argument("moving_obstacle.path: must have at least 2 waypoints, got 0");
+  if (path.empty()) throw core::InputError::quantity("moving_obstacle.path", "must have at least 2 waypoints, got 0");
   const State still{path.front(), Vec2::Zero()};
   if (path.size() == 1 || !(t > ob.start_time) || !(ob.speed > 0.0)) return still;
 
@@ -76,18 +72,18 @@ State state_at(const MovingObstacle& ob, double t) {
 
 void validate(const MovingObstacle& ob) {
   if (ob.path.size() < 2)
-    throw std::invalid_argument("moving_obstacle.path: must have at least 2 waypoints, got " +
+    throw core::InputError::quantity("moving_obstacle.path", "must have at least 2 waypoints, got " +
                                 std::to_string(ob.path.size()));
   for (const auto& p : ob.path)
-    if (!p.allFinite()) throw std::invalid_argument("moving_obstacle.path: waypoints must be finite");
+    if (!p.allFinite()) throw core::InputError::quantity("moving_obstacle.path", "waypoints must be finite");
   if (!std::isfinite(ob.speed) || ob.speed < 0.0)
-    throw std::invalid_argument("moving_obstacle.speed: must be a non-negative number, got " + num(ob.speed));
+    throw core::InputError::quantity("moving_obstacle.speed", "must be a non-negative number, got " + core::format_number(ob.speed));
   if (!std::isfinite(ob.start_time))
-    throw std::invalid_argument("moving_obstacle.start_time: must be finite, got " + num(ob.start_time));
+    throw core::InputError::quantity("moving_obstacle.start_time", "must be finite, got " + core::format_number(ob.start_time));
   try {
     validate(ob.shape);
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(std::string("moving_obstacle.shape.") + e.what());
+  } catch (const core::InputError& e) {
+    throw e.prefixed("moving_obstacle.shape.");
   }
 }
 

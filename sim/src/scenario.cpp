@@ -5,45 +5,23 @@
 #include <iomanip>
 #include <sstream>
 
-#include "smbc/control/angle.hpp"
+#include "smbc/core/angle.hpp"
 #include "smbc/calibration/tag_family.hpp"
 #include "smbc/sim/grid_map.hpp"
 
 namespace smbc::sim {
 
-using control::deg_to_rad;
 using control::Vec2;
 
 namespace {
 
-// The parameter structs' validate() functions throw "KEY: PROBLEM"; here that becomes
-// "FILE: key 'KEY': PROBLEM", the format of every other configuration error.
-[[noreturn]] void rethrow_keyed(const std::string& file, const std::invalid_argument& e) {
-  const std::string m = e.what();
-  const auto colon = m.find(": ");
-  if (colon == std::string::npos) throw ConfigError(file + ": " + m);
-  config_fail(file, m.substr(0, colon), m.substr(colon + 2));
-}
-
-std::string index_key(const std::string& key, std::size_t i) { return key + "[" + std::to_string(i) + "]"; }
-
-Vec2 read_point(const YAML::Node& n, const std::string& file, const std::string& key) {
-  if (!n.IsSequence() || n.size() != 2) config_fail(file, key, "must be a point [x, y] in metres");
-  return {as_number(n[0], file, key + "[0]"), as_number(n[1], file, key + "[1]")};
-}
-
-std::vector<Vec2> read_points(const YAML::Node& n, const std::string& file, const std::string& key,
-                              std::size_t min_count) {
-  if (!n.IsSequence() || n.size() < min_count)
-    config_fail(file, key, "must be a list of at least " + std::to_string(min_count) + " points [x, y]");
-  std::vector<Vec2> pts;
-  for (std::size_t i = 0; i < n.size(); ++i) pts.push_back(read_point(n[i], file, index_key(key, i)));
-  return pts;
-}
+using core::index_key;
+using core::read_point;
+using core::read_points;
 
 // Shapes: {type: circle, x, y, radius} | {type: box, x, y, width, height, yaw_deg} |
 // {type: polygon, points: [[x, y], ...]}. Moving shapes have no x, y: the path places them.
-Shape read_shape(MapReader& r, bool placed) {
+Shape read_shape(core::MapReader& r, bool placed) {
   const std::string type = r.string("type");
   if (type == "polygon") {
     if (!placed) r.fail("type", "moving obstacles must be a circle or a box");
@@ -53,34 +31,34 @@ Shape read_shape(MapReader& r, bool placed) {
   const Vec2 c = placed ? Vec2(r.number("x"), r.number("y")) : Vec2::Zero();
   if (type == "circle") return Circle{c, r.positive("radius", 0.1)};
   const double w = r.positive("size_x", 0.2), h = r.positive("size_y", 0.2);  // "height" is the vertical extent
-  return Box{c, Vec2(w, h), deg_to_rad(r.number("yaw_deg", 0.0))};
+  return Box{c, Vec2(w, h), core::deg_to_rad(r.number("yaw_deg", 0.0))};
 }
 
 // Colours are written [r, g, b] (0..255) in files, as people write them; stored BGR.
-Bgr read_rgb(MapReader& r, const char* key, const Bgr& fallback) {
+Bgr read_rgb(core::MapReader& r, const char* key, const Bgr& fallback) {
   const YAML::Node n = r.optional_node(key);
   if (!n) return fallback;
   if (!n.IsSequence() || n.size() != 3) r.fail(key, "must be a colour [r, g, b] with values 0..255");
   Bgr c{};
   for (int i = 0; i < 3; ++i) {
-    const double v = as_number(n[i], r.file(), r.key_path(key) + "[" + std::to_string(i) + "]");
+    const double v = core::as_number(n[i], r.file(), r.key_path(key) + "[" + std::to_string(i) + "]");
     if (v < 0 || v > 255) r.fail(key, "colour values must be 0..255, got " + std::to_string(v));
     c[2 - i] = v;
   }
   return c;
 }
 
-ObstacleLook read_look(MapReader& r) {
+ObstacleLook read_look(core::MapReader& r) {
   ObstacleLook l;
   l.height = r.positive("height", l.height);
   l.colour = read_rgb(r, "rgb", l.colour);
   return l;
 }
 
-void read_world(MapReader& top, World& w, const std::filesystem::path& dir) {
+void read_world(core::MapReader& top, World& w, const std::filesystem::path& dir) {
   const std::string& file = top.file();
   if (YAML::Node a = top.optional_node("arena")) {
-    MapReader r(a, "arena", file);
+    core::MapReader r(a, "arena", file);
     w.arena.xmin = r.number("xmin", w.arena.xmin);
     w.arena.ymin = r.number("ymin", w.arena.ymin);
     w.arena.xmax = r.number("xmax", w.arena.xmax);
@@ -91,18 +69,18 @@ void read_world(MapReader& top, World& w, const std::filesystem::path& dir) {
     if (!(w.arena.ymax > w.arena.ymin)) r.fail("ymax", "must be greater than arena.ymin");
   }
   if (YAML::Node obs = top.optional_node("obstacles")) {
-    if (!obs.IsSequence()) config_fail(file, "obstacles", "must be a list");
+    if (!obs.IsSequence()) core::fail_key(file, "obstacles", "must be a list");
     for (std::size_t i = 0; i < obs.size(); ++i) {
-      MapReader r(obs[i], index_key("obstacles", i), file);
+      core::MapReader r(obs[i], index_key("obstacles", i), file);
       w.obstacles.push_back(read_shape(r, true));
       w.obstacle_looks.push_back(read_look(r));
       r.done();
     }
   }
   if (YAML::Node mov = top.optional_node("moving_obstacles")) {
-    if (!mov.IsSequence()) config_fail(file, "moving_obstacles", "must be a list");
+    if (!mov.IsSequence()) core::fail_key(file, "moving_obstacles", "must be a list");
     for (std::size_t i = 0; i < mov.size(); ++i) {
-      MapReader r(mov[i], index_key("moving_obstacles", i), file);
+      core::MapReader r(mov[i], index_key("moving_obstacles", i), file);
       MovingObstacle m;
       m.shape = read_shape(r, false);
       w.moving_looks.push_back(read_look(r));
@@ -122,26 +100,26 @@ void read_world(MapReader& top, World& w, const std::filesystem::path& dir) {
     }
   }
   if (YAML::Node ft = top.optional_node("floor_tags")) {
-    if (!ft.IsScalar()) config_fail(file, "floor_tags", "must name a floor tag file (floor.yaml)");
+    if (!ft.IsScalar()) core::fail_key(file, "floor_tags", "must name a floor tag file (floor.yaml)");
     const std::filesystem::path p = dir / ft.Scalar();
     try {
       w.floor_tags = calibration::load_floor_tags(p);
       calibration::tag_family_size(w.floor_tags.family);
     } catch (const std::exception& e) {
-      config_fail(file, "floor_tags", e.what());
+      core::fail_key(file, "floor_tags", e.what());
     }
   }
   if (YAML::Node maps = top.optional_node("maps")) {
-    if (!maps.IsSequence()) config_fail(file, "maps", "must be a list of ROS map_server YAML files");
+    if (!maps.IsSequence()) core::fail_key(file, "maps", "must be a list of ROS map_server YAML files");
     for (std::size_t i = 0; i < maps.size(); ++i) {
       const std::string key = index_key("maps", i);
-      if (!maps[i].IsScalar()) config_fail(file, key, "must be a file name");
+      if (!maps[i].IsScalar()) core::fail_key(file, key, "must be a file name");
       const std::filesystem::path p = dir / maps[i].Scalar();
-      if (!std::filesystem::exists(p)) config_fail(file, key, "map file '" + p.string() + "' does not exist");
+      if (!std::filesystem::exists(p)) core::fail_key(file, key, "map file '" + p.string() + "' does not exist");
       try {
         w.grids.push_back(load_ros_map(p));
       } catch (const std::exception& e) {
-        config_fail(file, key, e.what());
+        core::fail_key(file, key, e.what());
       }
     }
   }
@@ -149,7 +127,7 @@ void read_world(MapReader& top, World& w, const std::filesystem::path& dir) {
 
 }  // namespace
 
-control::RobotConfig read_robot_config(MapReader& r, control::RobotConfig c) {
+control::RobotConfig read_robot_config(core::MapReader& r, control::RobotConfig c) {
   c.axle_length = r.positive("axle_length", c.axle_length);
   c.wheel_radius = r.positive("wheel_radius", c.wheel_radius);
   c.body_radius = r.positive("body_radius", c.body_radius);
@@ -158,7 +136,7 @@ control::RobotConfig read_robot_config(MapReader& r, control::RobotConfig c) {
   return c;
 }
 
-control::ControllerParams read_controller_params(MapReader& r, control::ControllerParams p) {
+control::ControllerParams read_controller_params(core::MapReader& r, control::ControllerParams p) {
   const std::string kind = r.string("type", std::string(control::to_string(p.kind)));
   const auto k = control::parse_controller_kind(kind);
   if (!k) r.fail("type", "must be smc, paper-literal or potential-field, got '" + kind + "'");
@@ -182,7 +160,7 @@ control::ControllerParams read_controller_params(MapReader& r, control::Controll
   p.oa.side_hysteresis = r.non_negative("side_hysteresis", p.oa.side_hysteresis);
   p.oa.d_safe = r.positive("d_safe", p.oa.d_safe);
   p.oa.stop_margin = r.non_negative("stop_margin", p.oa.stop_margin);
-  p.oa.gamma_max = deg_to_rad(r.non_negative("gamma_max_deg", control::rad_to_deg(p.oa.gamma_max)));
+  p.oa.gamma_max = core::deg_to_rad(r.non_negative("gamma_max_deg", core::rad_to_deg(p.oa.gamma_max)));
   p.velocity.v_max = r.positive("v_max", p.velocity.v_max);
   p.velocity.accel = r.positive("accel", p.velocity.accel);
   p.velocity.obstacle_min_scale = r.positive("obstacle_min_scale", p.velocity.obstacle_min_scale);
@@ -204,7 +182,7 @@ std::string robots_yaml(const Scenario& sc) {
     << "\n  oa_d_r: " << c.oa.d_r << "\n  oa_d_phi: " << c.oa.d_phi
     << "\n  weight: " << (c.oa.weight == control::WeightShape::Linear ? "linear" : "cosine")
     << "\n  side_hysteresis: " << c.oa.side_hysteresis << "\n  d_safe: " << c.oa.d_safe
-    << "\n  stop_margin: " << c.oa.stop_margin << "\n  gamma_max_deg: " << control::rad_to_deg(c.oa.gamma_max)
+    << "\n  stop_margin: " << c.oa.stop_margin << "\n  gamma_max_deg: " << core::rad_to_deg(c.oa.gamma_max)
     << "\n  goal_mask: " << (c.goal_mask ? "true" : "false") << "\n  obstacle_min_scale: " << c.velocity.obstacle_min_scale
     << "\n  motion_d_r: " << c.motion.d_r << "\n  motion_d_phi: " << c.motion.d_phi << "\n  lookahead: " << c.motion.lookahead
     << "\n  max_ref_error: " << c.motion.max_ref_error << "\n";
@@ -217,7 +195,7 @@ std::string robots_yaml(const Scenario& sc) {
       << ", body_radius: " << k.body_radius << ", max_wheel_speed: " << k.max_wheel_speed
       << ", max_wheel_accel: " << k.max_wheel_accel << "}\n"
       << "    tag: {family: " << t.family << ", id: " << t.id << ", size: " << t.size << ", offset: [" << t.offset.x()
-      << ", " << t.offset.y() << "], yaw_deg: " << control::rad_to_deg(t.yaw) << "}\n"
+      << ", " << t.offset.y() << "], yaw_deg: " << core::rad_to_deg(t.yaw) << "}\n"
       << "    look: {height: " << r.look.height << "}\n";
   }
   return y.str();
@@ -227,14 +205,7 @@ Scenario load_scenario(const std::filesystem::path& path) {
   Scenario s;
   s.source = path.string();
   const std::string& file = s.source;
-  if (!std::filesystem::is_regular_file(path)) throw ConfigError(file + ": cannot read scenario: no such file");
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path.string());
-  } catch (const YAML::Exception& e) {
-    throw ConfigError(file + ": not valid YAML: " + e.msg + " (line " + std::to_string(e.mark.line + 1) + ")");
-  }
-  MapReader top(root, "", file);
+  core::MapReader top(core::load_yaml_file(path), "", file);
   s.name = top.string("name", path.stem().string());
   s.description = top.string("description", "");
   s.dt = top.positive("dt", s.dt);
@@ -244,18 +215,18 @@ Scenario load_scenario(const std::filesystem::path& path) {
   read_world(top, s.world, path.parent_path());
 
   if (YAML::Node c = top.optional_node("controller")) {
-    MapReader r(c, "controller", file);
+    core::MapReader r(c, "controller", file);
     s.controller = read_controller_params(r);
     r.done();
   }
   if (YAML::Node sn = top.optional_node("sensor")) {
-    MapReader r(sn, "sensor", file);
+    core::MapReader r(sn, "sensor", file);
     s.sensor.rays = r.integer("rays", s.sensor.rays);
-    s.sensor.fov = deg_to_rad(r.positive("fov_deg", control::rad_to_deg(s.sensor.fov)));
+    s.sensor.fov = core::deg_to_rad(r.positive("fov_deg", core::rad_to_deg(s.sensor.fov)));
     if (YAML::Node b = r.optional_node("bearings_deg")) {
       if (!b.IsSequence() || b.size() == 0) r.fail("bearings_deg", "must be a non-empty list of angles in degrees");
       for (std::size_t i = 0; i < b.size(); ++i)
-        s.sensor.bearings.push_back(deg_to_rad(as_number(b[i], file, index_key(r.key_path("bearings_deg"), i))));
+        s.sensor.bearings.push_back(core::deg_to_rad(core::as_number(b[i], file, index_key(r.key_path("bearings_deg"), i))));
     }
     s.sensor.max_range = r.positive("max_range", s.sensor.max_range);
     s.sensor.noise_std = r.non_negative("noise_std", s.sensor.noise_std);
@@ -263,7 +234,7 @@ Scenario load_scenario(const std::filesystem::path& path) {
     r.done();
   }
   if (YAML::Node cn = top.optional_node("camera")) {
-    MapReader r(cn, "camera", file);
+    core::MapReader r(cn, "camera", file);
     if (r.has("file")) {
       const std::filesystem::path p = path.parent_path() / r.string("file");
       if (!std::filesystem::is_regular_file(p)) r.fail("file", "calibration file '" + p.string() + "' does not exist");
@@ -271,9 +242,9 @@ Scenario load_scenario(const std::filesystem::path& path) {
     } else {
       calibration::OverheadRig rig;
       rig.height = r.positive("height", rig.height);
-      rig.tilt = deg_to_rad(r.non_negative("tilt_deg", 0.0));
-      rig.yaw = deg_to_rad(r.number("yaw_deg", 0.0));
-      rig.hfov = deg_to_rad(r.positive("hfov_deg", control::rad_to_deg(rig.hfov)));
+      rig.tilt = core::deg_to_rad(r.non_negative("tilt_deg", 0.0));
+      rig.yaw = core::deg_to_rad(r.number("yaw_deg", 0.0));
+      rig.hfov = core::deg_to_rad(r.positive("hfov_deg", core::rad_to_deg(rig.hfov)));
       rig.width = r.integer("width", rig.width);
       rig.height_px = r.integer("height_px", rig.height_px);
       rig.target = Vec2(0.5 * (s.world.arena.xmin + s.world.arena.xmax), 0.5 * (s.world.arena.ymin + s.world.arena.ymax));
@@ -294,14 +265,14 @@ Scenario load_scenario(const std::filesystem::path& path) {
         if (!d.IsSequence() || d.size() != n)
           r.fail("distortion", "the " + model + " model takes " + std::to_string(n) + " coefficients");
         for (std::size_t k = 0; k < n; ++k)
-          rig.distortion[k] = as_number(d[k], file, index_key(r.key_path("distortion"), k));
+          rig.distortion[k] = core::as_number(d[k], file, index_key(r.key_path("distortion"), k));
       }
       s.camera_rig = rig;
     }
     r.done();
   }
   if (YAML::Node rn = top.optional_node("render")) {
-    MapReader r(rn, "render", file);
+    core::MapReader r(rn, "render", file);
     RenderParams& p = s.render;
     p.floor_colour = read_rgb(r, "floor_rgb", p.floor_colour);
     p.grid_spacing = r.non_negative("grid_spacing", p.grid_spacing);
@@ -317,68 +288,70 @@ Scenario load_scenario(const std::filesystem::path& path) {
     r.done();
     try {
       validate(p);
-    } catch (const std::invalid_argument& e) {
-      rethrow_keyed(file, e);
+    } catch (const core::InputError& e) {
+      throw e.located(file);
     }
   }
   s.render.seed = s.seed;
   control::RobotConfig robot_defaults;
   if (YAML::Node rc = top.optional_node("robot")) {
-    MapReader r(rc, "robot", file);
+    core::MapReader r(rc, "robot", file);
     robot_defaults = read_robot_config(r);
     r.done();
   }
   const YAML::Node robots = top.node("robots");
-  if (!robots.IsSequence() || robots.size() == 0) config_fail(file, "robots", "must be a non-empty list");
+  if (!robots.IsSequence() || robots.size() == 0) core::fail_key(file, "robots", "must be a non-empty list");
   for (std::size_t i = 0; i < robots.size(); ++i) {
-    MapReader r(robots[i], index_key("robots", i), file);
+    core::MapReader r(robots[i], index_key("robots", i), file);
     RobotSpec spec;
     spec.name = r.string("name", "robot" + std::to_string(i));
     {
-      MapReader st(r.node("start"), r.key_path("start"), file);
-      spec.start = {st.number("x"), st.number("y"), control::wrap_angle(deg_to_rad(st.number("yaw_deg", 0.0)))};
+      core::MapReader st(r.node("start"), r.key_path("start"), file);
+      spec.start = {st.number("x"), st.number("y"), core::wrap_angle(core::deg_to_rad(st.number("yaw_deg", 0.0)))};
       st.done();
     }
     {
-      MapReader g(r.node("goal"), r.key_path("goal"), file);
+      core::MapReader g(r.node("goal"), r.key_path("goal"), file);
       spec.goal = {g.number("x"), g.number("y")};
       g.done();
     }
     spec.config = robot_defaults;
     if (YAML::Node rc = r.optional_node("robot")) {
-      MapReader rr(rc, r.key_path("robot"), file);
+      core::MapReader rr(rc, r.key_path("robot"), file);
       spec.config = read_robot_config(rr, robot_defaults);
       rr.done();
     }
     if (YAML::Node nn = r.optional_node("noise")) {
-      MapReader nr(nn, r.key_path("noise"), file);
+      core::MapReader nr(nn, r.key_path("noise"), file);
       spec.noise.wheel_speed_std = nr.non_negative("wheel_speed_std", 0.0);
       spec.noise.pose_std = nr.non_negative("pose_std", 0.0);
       nr.done();
     }
     spec.look.tag.id = static_cast<int>(i);
     if (YAML::Node ln = r.optional_node("look")) {
-      MapReader lr(ln, r.key_path("look"), file);
+      core::MapReader lr(ln, r.key_path("look"), file);
       spec.look.height = lr.positive("height", spec.look.height);
       spec.look.colour = read_rgb(lr, "rgb", spec.look.colour);
       lr.done();
     }
     if (YAML::Node tn = r.optional_node("tag")) {
-      MapReader tr(tn, r.key_path("tag"), file);
+      core::MapReader tr(tn, r.key_path("tag"), file);
       spec.look.tag.family = tr.string("family", spec.look.tag.family);
       spec.look.tag.id = tr.integer("id", spec.look.tag.id);
       spec.look.tag.size = tr.positive("size", spec.look.tag.size);
       if (YAML::Node o = tr.optional_node("offset")) spec.look.tag.offset = read_point(o, file, tr.key_path("offset"));
-      spec.look.tag.yaw = deg_to_rad(tr.number("yaw_deg", 0.0));
+      spec.look.tag.yaw = core::deg_to_rad(tr.number("yaw_deg", 0.0));
       tr.done();
     }
     try {
       validate_tag_fits(spec.look, spec.config.body_radius, r.key_path("tag"));
+    } catch (const core::InputError& e) {
+      throw e.located(file);
     } catch (const std::invalid_argument& e) {
-      config_fail(file, r.key_path("tag"), e.what());
+      core::fail_key(file, r.key_path("tag"), e.what());
     }
-    spec.start_key = r.key_path("start");
-    spec.goal_key = r.key_path("goal");
+    spec.start_from.key = r.key_path("start");
+    spec.goal_from.key = r.key_path("goal");
     r.done();
     s.robots.push_back(std::move(spec));
   }
@@ -392,8 +365,9 @@ calibration::CameraModel scenario_camera(const Scenario& s, std::optional<cv::Si
     if (!s.camera_file.empty()) {
       calibration::CameraModel cam = calibration::load_camera_yaml(s.camera_file);
       if (size && (size->width != cam.intrinsics().width || size->height != cam.intrinsics().height))
-        throw ConfigError("argument --size: the calibration file '" + s.camera_file + "' is for " +
-                          std::to_string(cam.intrinsics().width) + "x" + std::to_string(cam.intrinsics().height));
+        core::fail_argument("--size", "the calibration file '" + s.camera_file + "' is for " +
+                                          std::to_string(cam.intrinsics().width) + "x" +
+                                          std::to_string(cam.intrinsics().height));
       return cam;
     }
     calibration::OverheadRig rig;
@@ -402,7 +376,7 @@ calibration::CameraModel scenario_camera(const Scenario& s, std::optional<cv::Si
       rig = *s.camera_rig;
     } else {
       // Straight down over the centre, high enough that the arena and 5 % around it are in view.
-      rig.hfov = control::deg_to_rad(70.0);
+      rig.hfov = core::deg_to_rad(70.0);
       rig.target = Vec2(0.5 * (a.xmin + a.xmax), 0.5 * (a.ymin + a.ymax));
     }
     if (size) {
@@ -414,20 +388,16 @@ calibration::CameraModel scenario_camera(const Scenario& s, std::optional<cv::Si
       rig.height = std::max(1.05 * (a.xmax - a.xmin) / 2.0 / tan_h, 1.05 * (a.ymax - a.ymin) / 2.0 / tan_v);
     }
     return calibration::CameraModel::from_rig(rig);
-  } catch (const std::invalid_argument& e) {
-    rethrow_keyed(s.source, e);
-  } catch (const ConfigError&) {
-    throw;
-  } catch (const std::runtime_error& e) {
-    throw ConfigError(e.what());
+  } catch (const core::InputError& e) {
+    throw e.located(s.source);
   }
 }
 
 namespace {
 
-[[noreturn]] void fail_at(const Scenario& s, const std::string& key, const std::string& what) {
-  if (key.rfind("--", 0) == 0) throw ConfigError("argument " + key + ": " + what);
-  config_fail(s.source, key, what);
+[[noreturn]] void fail_at(const Scenario& s, const RobotSpec::Origin& where, const std::string& what) {
+  if (!where.argument.empty()) core::fail_argument(where.argument, what);
+  core::fail_key(s.source, where.key, what);
 }
 
 }  // namespace
@@ -436,32 +406,32 @@ void validate_scenario(const Scenario& s) {
   try {
     validate(s.world);
     validate(s.sensor);
-  } catch (const std::invalid_argument& e) {
-    rethrow_keyed(s.source, e);
+  } catch (const core::InputError& e) {
+    throw e.located(s.source);
   }
   const Arena& a = s.world.arena;
   for (std::size_t i = 0; i < s.robots.size(); ++i) {
     const RobotSpec& r = s.robots[i];
     try {
       control::validate(s.controller, r.config);
-    } catch (const std::invalid_argument& e) {
-      rethrow_keyed(s.source, e);
+    } catch (const core::InputError& e) {
+      throw e.located(s.source);
     }
     auto inside_arena = [&](Vec2 p, double margin) {
       return p.x() >= a.xmin + margin && p.x() <= a.xmax - margin && p.y() >= a.ymin + margin &&
              p.y() <= a.ymax - margin;
     };
-    if (!inside_arena(r.start.position(), 0.0)) fail_at(s, r.start_key, "outside the arena");
-    if (!inside_arena(r.goal, 0.0)) fail_at(s, r.goal_key, "outside the arena");
+    if (!inside_arena(r.start.position(), 0.0)) fail_at(s, r.start_from, "outside the arena");
+    if (!inside_arena(r.goal, 0.0)) fail_at(s, r.goal_from, "outside the arena");
     const double c0 = clearance(s.world, 0.0, r.start.position());
     if (c0 < r.config.body_radius)
-      fail_at(s, r.start_key, "the robot's body (radius " + std::to_string(r.config.body_radius) +
+      fail_at(s, r.start_from, "the robot's body (radius " + std::to_string(r.config.body_radius) +
                                   " m) overlaps an obstacle or wall (clearance " + std::to_string(c0) + " m)");
-    if (clearance(s.world, 0.0, r.goal) <= 0.0) fail_at(s, r.goal_key, "inside an obstacle");
+    if (clearance(s.world, 0.0, r.goal) <= 0.0) fail_at(s, r.goal_from, "inside an obstacle");
     for (std::size_t j = 0; j < i; ++j) {
       const RobotSpec& o = s.robots[j];
       if ((o.start.position() - r.start.position()).norm() < o.config.body_radius + r.config.body_radius)
-        fail_at(s, r.start_key, "overlaps the start of " + o.name);
+        fail_at(s, r.start_from, "overlaps the start of " + o.name);
     }
   }
 }

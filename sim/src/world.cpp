@@ -1,5 +1,7 @@
 // Nearest-hit ray casting and clearance over the whole world; see world.hpp.
 #include "smbc/sim/world.hpp"
+#include "smbc/core/format.hpp"
+#include "smbc/core/input_error.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -13,18 +15,12 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-std::string num(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
-
 template <class F>
 void with_prefix(const std::string& prefix, F&& f) {
   try {
     f();
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(prefix + e.what());
+  } catch (const core::InputError& e) {
+    throw e.prefixed(prefix);
   }
 }
 
@@ -35,15 +31,15 @@ Aabb shifted(Aabb box, const Vec2& offset) { return {box.min + offset, box.max +
 void validate(const World& world) {
   const Arena& a = world.arena;
   if (!std::isfinite(a.xmin) || !std::isfinite(a.xmax) || !(a.xmin < a.xmax))
-    throw std::invalid_argument("arena: xmin must be less than xmax, got " + num(a.xmin) + " and " + num(a.xmax));
+    throw core::InputError::quantity("arena", "xmin must be less than xmax, got " + core::format_number(a.xmin) + " and " + core::format_number(a.xmax));
   if (!std::isfinite(a.ymin) || !std::isfinite(a.ymax) || !(a.ymin < a.ymax))
-    throw std::invalid_argument("arena: ymin must be less than ymax, got " + num(a.ymin) + " and " + num(a.ymax));
+    throw core::InputError::quantity("arena", "ymin must be less than ymax, got " + core::format_number(a.ymin) + " and " + core::format_number(a.ymax));
   for (std::size_t i = 0; i < world.obstacles.size(); ++i)
     with_prefix("obstacles[" + std::to_string(i) + "].", [&] { validate(world.obstacles[i]); });
   for (std::size_t i = 0; i < world.moving.size(); ++i)
     with_prefix("moving[" + std::to_string(i) + "].", [&] { validate(world.moving[i]); });
   for (std::size_t i = 0; i < world.grids.size(); ++i)
-    with_prefix("grids[" + std::to_string(i) + "].", [&] { control::validate(world.grids[i]); });
+    with_prefix("grids[" + std::to_string(i) + "].", [&] { core::validate(world.grids[i]); });
 }
 
 WorldSnapshot::WorldSnapshot(const World& world, double t, std::span<const Circle> extra) : world_(&world) {
@@ -58,9 +54,9 @@ WorldSnapshot::WorldSnapshot(const World& world, double t, std::span<const Circl
 
 std::optional<double> WorldSnapshot::cast_ray(Vec2 origin, double angle, double max_range) const {
   if (std::isnan(max_range) || max_range < 0.0)
-    throw std::invalid_argument("cast_ray: max_range must not be negative, got " + num(max_range));
+    throw core::InputError::quantity("cast_ray", "max_range must not be negative, got " + core::format_number(max_range));
   if (!origin.allFinite() || !std::isfinite(angle))
-    throw std::invalid_argument("cast_ray: origin and angle must be finite");
+    throw core::InputError::quantity("cast_ray", "origin and angle must be finite");
   const Vec2 dir(std::cos(angle), std::sin(angle));
   double best = max_range;
   bool found = false;
@@ -69,7 +65,7 @@ std::optional<double> WorldSnapshot::cast_ray(Vec2 origin, double angle, double 
   if (a.walls) {
     // The walls are everything outside the open arena.
     if (!(origin.x() > a.xmin && origin.x() < a.xmax && origin.y() > a.ymin && origin.y() < a.ymax)) return 0.0;
-    const auto clip = control::clip_ray_to_box(Vec2(a.xmin, a.ymin), Vec2(a.xmax, a.ymax), origin, dir, kInf);
+    const auto clip = core::clip_ray_to_box(Vec2(a.xmin, a.ymin), Vec2(a.xmax, a.ymax), origin, dir, kInf);
     if (clip && clip->t_exit <= best) {
       best = clip->t_exit;
       found = true;
@@ -88,7 +84,7 @@ std::optional<double> WorldSnapshot::cast_ray(Vec2 origin, double angle, double 
   }
 
   for (const auto& grid : world_->grids) {
-    if (const auto hit = control::cast_ray(grid, origin, angle, best)) {
+    if (const auto hit = core::cast_ray(grid, origin, angle, best)) {
       best = *hit;
       found = true;
     }
@@ -98,7 +94,7 @@ std::optional<double> WorldSnapshot::cast_ray(Vec2 origin, double angle, double 
 }
 
 double WorldSnapshot::clearance(Vec2 p) const {
-  if (!p.allFinite()) throw std::invalid_argument("clearance: point must be finite");
+  if (!p.allFinite()) throw core::InputError::quantity("clearance", "point must be finite");
   double best = kInf;
   const Arena& a = world_->arena;
   if (a.walls) {
@@ -116,7 +112,7 @@ double WorldSnapshot::clearance(Vec2 p) const {
   // Grid distances are >= 0: they matter only while best is positive, and only up to best.
   for (const auto& grid : world_->grids) {
     if (!(best > 0.0)) break;
-    best = std::min(best, control::distance_to_occupied(grid, p, std::min(best, kGridSearchRadius)));
+    best = std::min(best, core::distance_to_occupied(grid, p, std::min(best, kGridSearchRadius)));
   }
   return best;
 }

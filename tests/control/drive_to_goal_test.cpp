@@ -5,9 +5,10 @@
 #include <cmath>
 #include <random>
 
-#include "smbc/control/angle.hpp"
+#include "smbc/core/angle.hpp"
 
 using namespace smbc::control;
+namespace core = smbc::core;
 
 namespace {
 Perception at(double x, double y, double yaw, Vec2 goal) {
@@ -59,17 +60,17 @@ TEST(DriveToGoal, RepeatedStepsTurnTowardTheGoal) {
   {
     DriveToGoal dtg({1.0, 0.0, 0.0});
     Perception p = at(0, 0, 2.5, {3.0, -1.0});
-    for (int k = 0; k < 40; ++k) p.pose.yaw = wrap_angle(p.pose.yaw + dtg.step(p).dphi);
-    EXPECT_NEAR(wrap_angle(p.pose.yaw - bearing), 0.0, 1e-6);
+    for (int k = 0; k < 40; ++k) p.pose.yaw = core::wrap_angle(p.pose.yaw + dtg.step(p).dphi);
+    EXPECT_NEAR(core::wrap_angle(p.pose.yaw - bearing), 0.0, 1e-6);
   }
   // With D > 0 the sum that eq. 20 accumulates keeps the old errors: the heading still closes in,
   // monotonically, but lags (SPEC-control.md: "the integral makes the heading lag").
   DriveToGoal dtg({1.0, 2.0, 2.0});
   Perception p = at(0, 0, 2.5, {3.0, -1.0});
-  double last = std::abs(wrap_angle(p.pose.yaw - bearing));
+  double last = std::abs(core::wrap_angle(p.pose.yaw - bearing));
   for (int k = 0; k < 200; ++k) {
-    p.pose.yaw = wrap_angle(p.pose.yaw + dtg.step(p).dphi);
-    const double err = std::abs(wrap_angle(p.pose.yaw - bearing));
+    p.pose.yaw = core::wrap_angle(p.pose.yaw + dtg.step(p).dphi);
+    const double err = std::abs(core::wrap_angle(p.pose.yaw - bearing));
     EXPECT_LE(err, last + 1e-12);
     last = err;
   }

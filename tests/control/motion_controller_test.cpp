@@ -5,9 +5,10 @@
 #include <cmath>
 #include <random>
 
-#include "smbc/control/angle.hpp"
+#include "smbc/core/angle.hpp"
 
 using namespace smbc::control;
+namespace core = smbc::core;
 
 namespace {
 
@@ -34,7 +35,7 @@ TrackResult track(Ref phi_ref_of_t, double v_ref, double T, Pose2 q0 = {}) {
     run.max_step = std::max({run.max_step, std::abs(w.right - last.right), std::abs(w.left - last.left)});
     last = w;
     q = integrate_pose(q, body_velocity(w, robot.axle_length), dt);
-    run.final_heading_error = wrap_angle(phi_ref - q.yaw);
+    run.final_heading_error = core::wrap_angle(phi_ref - q.yaw);
     const Vec2 e = mc.reference_point() - q.position();
     run.final_lateral = -e.x() * std::sin(q.yaw) + e.y() * std::cos(q.yaw);
   }
@@ -57,7 +58,7 @@ TEST(MotionController, StepHeadingReference) {
 
 TEST(MotionController, CircularReference) {
   // phi_ref grows at 0.5 rad/s: a circle of radius 0.2/0.5 = 0.4 m; the heading error settles.
-  const TrackResult r = track([](double t) { return wrap_angle(0.5 * t); }, 0.2, 10.0);
+  const TrackResult r = track([](double t) { return core::wrap_angle(0.5 * t); }, 0.2, 10.0);
   EXPECT_NEAR(r.final_heading_error, 0.0, 0.05);
   EXPECT_NEAR(r.final_lateral, 0.0, 0.02);
 }

@@ -6,9 +6,10 @@
 #include <random>
 #include <vector>
 
-#include "smbc/control/angle.hpp"
+#include "smbc/core/angle.hpp"
 
 using namespace smbc::control;
+namespace core = smbc::core;
 
 namespace {
 
@@ -101,7 +102,7 @@ TEST(ObstacleAvoidance, DistanceAdditionTurnsAwayWhenClose) {
   ObstacleAvoidance oa(prm);
   const BehaviourOutput out = oa.step(p);
   const double target = M_PI / 2 + prm.gamma_max * prox;
-  EXPECT_NEAR(out.dphi, wrap_half((target - 1.2) / 2.0), 1e-9);
+  EXPECT_NEAR(out.dphi, core::wrap_half((target - 1.2) / 2.0), 1e-9);
   EXPECT_GE(out.claim, prox);
   // Far away the addition is inert: same as the literal reading.
   ObstacleAvoidance far(prm), lit(literal(3.0));

@@ -5,9 +5,10 @@
 #include <cmath>
 #include <random>
 
-#include "smbc/control/angle.hpp"
+#include "smbc/core/angle.hpp"
 
 using namespace smbc::control;
+namespace core = smbc::core;
 
 TEST(Plant, Eq8InvertsEq5) {
   std::mt19937_64 rng(1);
@@ -41,7 +42,7 @@ TEST(Plant, ExactArcIntegrationClosesACircle) {
   for (int i = 0; i < n; ++i) q = integrate_pose(q, {0.5, 1.0}, 2.0 * M_PI / n);
   EXPECT_NEAR(q.x, 1.0, 1e-9);
   EXPECT_NEAR(q.y, 2.0, 1e-9);
-  EXPECT_NEAR(wrap_angle(q.yaw - 0.3), 0.0, 1e-9);
+  EXPECT_NEAR(core::wrap_angle(q.yaw - 0.3), 0.0, 1e-9);
 }
 
 TEST(Plant, CounterClockwiseTurnIsPositiveYaw) {
@@ -56,7 +57,7 @@ TEST(Angle, WrapRanges) {
   std::uniform_real_distribution<double> u(-50.0, 50.0);
   for (int i = 0; i < 1000; ++i) {
     const double a = u(rng);
-    const double w = wrap_angle(a), h = wrap_half(a);
+    const double w = core::wrap_angle(a), h = core::wrap_half(a);
     EXPECT_GT(w, -M_PI);
     EXPECT_LE(w, M_PI);
     EXPECT_GT(h, -M_PI / 2);
@@ -64,6 +65,6 @@ TEST(Angle, WrapRanges) {
     EXPECT_NEAR(std::remainder(w - a, 2 * M_PI), 0.0, 1e-9);
     EXPECT_NEAR(std::remainder(h - a, M_PI), 0.0, 1e-9);
   }
-  EXPECT_DOUBLE_EQ(wrap_angle(-M_PI), M_PI);
-  EXPECT_DOUBLE_EQ(wrap_half(-M_PI / 2), M_PI / 2);
+  EXPECT_DOUBLE_EQ(core::wrap_angle(-M_PI), M_PI);
+  EXPECT_DOUBLE_EQ(core::wrap_half(-M_PI / 2), M_PI / 2);
 }

@@ -12,36 +12,6 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-TEST(RangeSensor, RingBearings) {
-  RangeSensorParams p;
-  p.rays = 4;
-  const auto b = sensor_bearings(p);
-  ASSERT_EQ(b.size(), 4u);
-  // 0, pi/2, pi, 3 pi/2 wrapped into (-pi, pi].
-  EXPECT_NEAR(b[0], 0.0, 1e-12);
-  EXPECT_NEAR(b[1], kPi / 2, 1e-12);
-  EXPECT_NEAR(b[2], kPi, 1e-12);
-  EXPECT_NEAR(b[3], -kPi / 2, 1e-12);
-  EXPECT_EQ(sensor_bearings(RangeSensorParams{}).size(), 16u);
-}
-
-TEST(RangeSensor, FanBearingsIncludeBothEnds) {
-  RangeSensorParams p;
-  p.rays = 3;
-  p.fov = kPi;
-  auto b = sensor_bearings(p);
-  ASSERT_EQ(b.size(), 3u);
-  EXPECT_NEAR(b[0], -kPi / 2, 1e-12);
-  EXPECT_NEAR(b[1], 0.0, 1e-12);
-  EXPECT_NEAR(b[2], kPi / 2, 1e-12);
-  p.rays = 1;
-  b = sensor_bearings(p);
-  ASSERT_EQ(b.size(), 1u);
-  EXPECT_EQ(b[0], 0.0);
-  p.bearings = {0.3, -0.2};
-  EXPECT_EQ(sensor_bearings(p), p.bearings);
-}
-
 TEST(RangeSensor, ExactReadingsRelativeToHeading) {
   const World w;  // 5 x 5 m walled arena
   RangeSensorParams p;

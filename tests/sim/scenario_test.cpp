@@ -1,10 +1,12 @@
 // Tests of load_scenario / validate_scenario: the shipped scenarios load; every key of a
 // scenario file lands in its struct field (with the unit conversions, degrees to radians);
-// and bad input throws ConfigError with one message that names the file, the key and the
+// and bad input throws core::InputError with one message that names the file, the key and the
 // problem (DESIGN.md, "Configuration").
 #include "smbc/sim/scenario.hpp"
 
 #include <gtest/gtest.h>
+
+#include "smbc/core/angle.hpp"
 
 #include "test_support.hpp"
 
@@ -38,22 +40,22 @@ constexpr const char* kOneRobot =
     "    start: {x: 0.5, y: 1.5, yaw_deg: 0}\n"
     "    goal: {x: 3.5, y: 1.5}\n";
 
-// Loads `file` expecting a ConfigError whose message contains the file name and every one of
+// Loads `file` expecting a core::InputError whose message contains the file name and every one of
 // `parts` (the key and the problem). Returns the message for further checks.
 std::string expect_config_error(const fs::path& file, std::initializer_list<std::string> parts) {
   try {
     (void)load_scenario(file);
-  } catch (const ConfigError& e) {
+  } catch (const core::InputError& e) {
     const std::string msg = e.what();
     EXPECT_NE(msg.find(file.string()), std::string::npos) << "message does not name the file: " << msg;
     for (const std::string& p : parts) EXPECT_NE(msg.find(p), std::string::npos) << "missing '" << p << "' in: " << msg;
     EXPECT_EQ(msg.find('\n'), std::string::npos) << "message is not one line: " << msg;
     return msg;
   } catch (const std::exception& e) {
-    ADD_FAILURE() << "expected smbc::sim::ConfigError, got another exception: " << e.what();
+    ADD_FAILURE() << "expected smbc::core::InputError, got another exception: " << e.what();
     return {};
   }
-  ADD_FAILURE() << "expected smbc::sim::ConfigError for " << file << ", but it loaded";
+  ADD_FAILURE() << "expected smbc::core::InputError for " << file << ", but it loaded";
   return {};
 }
 
@@ -245,8 +247,8 @@ robots:
   EXPECT_DOUBLE_EQ(r0.config.max_wheel_accel, 3.0);
   EXPECT_DOUBLE_EQ(r0.noise.wheel_speed_std, 0.02);
   EXPECT_DOUBLE_EQ(r0.noise.pose_std, 0.005);
-  EXPECT_EQ(r0.start_key, "robots[0].start");
-  EXPECT_EQ(r0.goal_key, "robots[0].goal");
+  EXPECT_EQ(r0.start_from.key, "robots[0].start");
+  EXPECT_EQ(r0.goal_from.key, "robots[0].goal");
 
   const RobotSpec& r1 = s.robots[1];
   EXPECT_EQ(r1.name, "robot1");                  // default name: "robot" + index
@@ -256,8 +258,8 @@ robots:
   EXPECT_DOUBLE_EQ(r1.config.max_wheel_speed, 0.5);
   EXPECT_DOUBLE_EQ(r1.noise.wheel_speed_std, 0.0);  // no noise unless asked for
   EXPECT_DOUBLE_EQ(r1.noise.pose_std, 0.0);
-  EXPECT_EQ(r1.start_key, "robots[1].start");
-  EXPECT_EQ(r1.goal_key, "robots[1].goal");
+  EXPECT_EQ(r1.start_from.key, "robots[1].start");
+  EXPECT_EQ(r1.goal_from.key, "robots[1].goal");
 }
 
 TEST(Scenario, DefaultsWhenKeysAreAbsent) {
@@ -320,7 +322,7 @@ TEST(Scenario, RosMapRelativeToTheScenarioFile) {
   Scenario s;
   ASSERT_NO_THROW(s = load_scenario(file));
   ASSERT_EQ(s.world.grids.size(), 1u);
-  const control::OccupancyGrid& g = s.world.grids[0];
+  const core::OccupancyGrid& g = s.world.grids[0];
   EXPECT_EQ(g.width, 20);
   EXPECT_EQ(g.height, 10);
   EXPECT_DOUBLE_EQ(g.resolution, 0.1);
@@ -336,11 +338,11 @@ TEST(Scenario, ValidateScenarioNamesCommandLineArguments) {
   Scenario s = load_scenario(file);
   ASSERT_NO_THROW(validate_scenario(s));
   s.robots[0].goal = {9.0, 1.0};
-  s.robots[0].goal_key = "--goal";
+  s.robots[0].goal_from.argument = "--goal";
   try {
     validate_scenario(s);
     ADD_FAILURE() << "a goal outside the arena validated";
-  } catch (const ConfigError& e) {
+  } catch (const core::InputError& e) {
     const std::string msg = e.what();
     EXPECT_NE(msg.find("--goal"), std::string::npos) << msg;
     EXPECT_NE(msg.find("outside the arena"), std::string::npos) << msg;
@@ -348,7 +350,7 @@ TEST(Scenario, ValidateScenarioNamesCommandLineArguments) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Bad input: ConfigError naming the file, the key and the problem.
+// Bad input: core::InputError naming the file, the key and the problem.
 
 TEST(ScenarioErrors, UnknownKeyAtTopLevel) {
   TempDir tmp;
@@ -500,7 +502,7 @@ TEST(ScenarioErrors, MissingMapImage) {
   try {
     (void)load_scenario(f);
     ADD_FAILURE() << "a map whose image is missing loaded";
-  } catch (const ConfigError& e) {
+  } catch (const core::InputError& e) {
     const std::string msg = e.what();
     // The file in error is the map's YAML, its key is 'image'.
     EXPECT_NE(msg.find(map_yaml.filename().string()), std::string::npos) << msg;
@@ -509,7 +511,7 @@ TEST(ScenarioErrors, MissingMapImage) {
     EXPECT_NE(msg.find("cannot read"), std::string::npos) << msg;
     EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
   } catch (const std::exception& e) {
-    ADD_FAILURE() << "expected ConfigError, got: " << e.what();
+    ADD_FAILURE() << "expected core::InputError, got: " << e.what();
   }
 }
 
@@ -523,7 +525,7 @@ TEST(ScenarioErrors, BadMapKey) {
   TempDir tmp;
   tmp.write("room.yaml", "image: room.pgm\nresolution: -0.1\norigin: [0, 0, 0]\n");
   const fs::path f = tmp.write("s.yaml", std::string(kArena) + "maps: [room.yaml]\n" + kOneRobot);
-  EXPECT_THROW((void)load_scenario(f), ConfigError);
+  EXPECT_THROW((void)load_scenario(f), core::InputError);
 }
 
 TEST(ScenarioErrors, UnknownControllerType) {
@@ -637,7 +639,7 @@ TEST(RobotsYaml, ControllerAndRobotsReadBack) {
   r.look.tag.size = 0.07;
   s.robots.push_back(r);
   const YAML::Node root = YAML::Load(robots_yaml(s));
-  MapReader c(root["controller"], "controller", "robots.yaml");
+  smbc::core::MapReader c(root["controller"], "controller", "robots.yaml");
   const smbc::control::ControllerParams p = read_controller_params(c);
   EXPECT_NO_THROW(c.done());
   EXPECT_EQ(p.kind, s.controller.kind);
@@ -649,7 +651,7 @@ TEST(RobotsYaml, ControllerAndRobotsReadBack) {
   EXPECT_DOUBLE_EQ(p.motion.lookahead, 0.15);
   const YAML::Node bot = root["robots"][0];
   EXPECT_EQ(bot["name"].as<std::string>(), "bot");
-  MapReader rc(bot["robot"], "robots[0].robot", "robots.yaml");
+  smbc::core::MapReader rc(bot["robot"], "robots[0].robot", "robots.yaml");
   EXPECT_DOUBLE_EQ(read_robot_config(rc).body_radius, 0.12);
   EXPECT_NO_THROW(rc.done());
   EXPECT_EQ(bot["tag"]["id"].as<int>(), 7);

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "smbc/core/angle.hpp"
+
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -79,7 +81,7 @@ TEST(World, MovingObstaclesAtTimeT) {
 
 TEST(World, Grids) {
   World w;
-  control::OccupancyGrid g = control::make_grid(2.0, 0.0, 0.1, 10, 10);  // x in [2, 3], y in [0, 1]
+  core::OccupancyGrid g = core::make_grid(2.0, 0.0, 0.1, 10, 10);  // x in [2, 3], y in [0, 1]
   g.set(5, 3, true);  // [2.5, 2.6] x [0.3, 0.4]
   w.grids.push_back(g);
   auto r = cast_ray(w, 0.0, {1, 0.35}, 0.0, 10.0);
@@ -133,7 +135,7 @@ TEST(World, ManyObstaclesAgreeWithBruteForce) {
     const Vec2 d(std::cos(a), std::sin(a));
     for (const auto& s : all)
       if (const auto r = cast_ray(s, p, d, max_range); r && (!expected || *r < *expected)) expected = r;
-    const auto wall = control::clip_ray_to_box({0, 0}, {5, 5}, p, d, kInf);
+    const auto wall = core::clip_ray_to_box({0, 0}, {5, 5}, p, d, kInf);
     if (wall->t_exit <= max_range && (!expected || wall->t_exit < *expected)) expected = wall->t_exit;
 
     const auto got = snap.cast_ray(p, a, max_range);

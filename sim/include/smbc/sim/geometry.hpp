@@ -4,7 +4,7 @@
 // signed_distance is 0, and a ray starting there reads 0).
 //   1. Circle: rays by the quadratic |o + t u - c|^2 = r^2; distance |p - c| - r.
 //   2. Box: the query is moved into the box's frame, where it is an axis-aligned box:
-//      rays by the slab method (control::clip_ray_to_box, the same one the grid uses),
+//      rays by the slab method (core::clip_ray_to_box, the same one the grid uses),
 //      signed distance by the usual box formula (|max(q, 0)| + min(max(q.x, q.y), 0),
 //      q = |p| - half size).
 //   3. Polygon: rays by intersecting every edge; inside by the crossing-number test (good for

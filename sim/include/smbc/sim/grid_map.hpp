@@ -14,12 +14,12 @@
 
 #include <filesystem>
 
-#include "smbc/control/grid.hpp"
+#include "smbc/core/grid.hpp"
 
 namespace smbc::sim {
 
 // Throws std::runtime_error with one line naming the file, the key and what is wrong, e.g.
 // "maps/a.yaml: key 'resolution': must be a positive number, got -1".
-control::OccupancyGrid load_ros_map(const std::filesystem::path& yaml_file);
+core::OccupancyGrid load_ros_map(const std::filesystem::path& yaml_file);
 
 }  // namespace smbc::sim

@@ -1,6 +1,5 @@
 // Exact simulated range sensor: rays from the robot's centre cast on the world.
-//   1. Bearings: the given list, or `rays` evenly spaced over a full ring starting at the
-//      heading (fov >= 2 pi), or over fov centred on the heading with both ends included.
+//   1. Bearings: the ray layout (core/ray_layout.hpp).
 //   2. Per ray, in bearing order: with probability dropout the ray reads no hit; otherwise the
 //      exact distance to the nearest surface (WorldSnapshot::cast_ray) plus Gaussian noise,
 //      clamped to [0, max_range]; nothing within max_range reads no hit.
@@ -8,32 +7,27 @@
 // when a surface was hit and noise_std > 0), so a seed gives one sequence of readings.
 #pragma once
 
-#include <numbers>
 #include <random>
 #include <span>
 #include <vector>
 
 #include "smbc/control/types.hpp"
+#include "smbc/core/ray_layout.hpp"
 #include "smbc/sim/world.hpp"
 
 namespace smbc::sim {
 
-struct RangeSensorParams {
-  int rays = 16;                        // evenly spaced over fov
-  double fov = 2.0 * std::numbers::pi;  // rad; full ring if >= 2 pi, else centred on the heading, ends included
-  std::vector<double> bearings;         // rad, CCW from the heading; if non-empty, overrides rays / fov
+// rays, fov, bearings: the layout; the rest: what each ray reads.
+struct RangeSensorParams : core::RayLayout {
   double max_range = 0.8;               // m
   double noise_std = 0.0;               // m, Gaussian on each hit
   double dropout = 0.0;                 // probability that a ray returns no hit
 };
 
-// Throws std::invalid_argument naming the field, e.g. "sensor.max_range: must be positive, got 0".
+// Throws core::InputError naming the field, e.g. "sensor.max_range: must be positive, got 0".
 void validate(const RangeSensorParams& params);
 
-// The bearings (rad, CCW from the heading, wrapped into (-pi, pi] unless given explicitly).
-std::vector<double> sensor_bearings(const RangeSensorParams& params);
-
-// One reading per bearing, in sensor_bearings order. other_robots: the footprints of the other
+// One reading per bearing, in core::ray_bearings order. other_robots: the footprints of the other
 // robots (not this one's). Validates params first.
 std::vector<control::RangeReading> sense(const World& world, double t, const control::Pose2& pose,
                                          const RangeSensorParams& params, std::span<const Circle> other_robots,

@@ -14,7 +14,7 @@
 #include "smbc/sim/range_sensor.hpp"
 #include "smbc/sim/renderer.hpp"
 #include "smbc/sim/world.hpp"
-#include "smbc/sim/yaml_reader.hpp"
+#include "smbc/core/yaml_reader.hpp"
 
 namespace smbc::sim {
 
@@ -25,10 +25,14 @@ struct RobotSpec {
   control::RobotConfig config;
   DiffDriveNoise noise;
   RobotLook look;  // for the synthetic camera; the tag id defaults to the robot's index
-  // Where start and goal came from, for error messages: a key path such as "robots[0].start",
-  // or a command-line argument such as "--start".
-  std::string start_key;
-  std::string goal_key;
+  // Where start and goal came from, for error messages: a key path of the scenario file such as
+  // "robots[0].start", or a command-line argument such as "--start" that replaced it.
+  struct Origin {
+    std::string key;
+    std::string argument;
+  };
+  Origin start_from;
+  Origin goal_from;
 };
 
 struct Scenario {
@@ -50,15 +54,15 @@ struct Scenario {
 };
 
 // The camera of a scenario (see Scenario::camera_file); `size`, when given, replaces the image size
-// of a rig (not of a calibration file: its intrinsics belong to its size). Throws ConfigError.
+// of a rig (not of a calibration file: its intrinsics belong to its size). Throws core::InputError.
 calibration::CameraModel scenario_camera(const Scenario& s, std::optional<cv::Size> size = std::nullopt);
 
-// Reads and validates a scenario file; throws ConfigError with file, key and problem.
+// Reads and validates a scenario file; throws core::InputError with file, key and problem.
 Scenario load_scenario(const std::filesystem::path& file);
 
 // The parts of a scenario file's "controller" and "robot" maps, reusable by other configs.
-control::ControllerParams read_controller_params(MapReader& r, control::ControllerParams base = {});
-control::RobotConfig read_robot_config(MapReader& r, control::RobotConfig base = {});
+control::ControllerParams read_controller_params(core::MapReader& r, control::ControllerParams base = {});
+control::RobotConfig read_robot_config(core::MapReader& r, control::RobotConfig base = {});
 
 // The robots and controller of a scenario without its world, in the scenario file's keys (what a
 // run on recorded or live frames needs): every key read_controller_params and read_robot_config
@@ -66,7 +70,7 @@ control::RobotConfig read_robot_config(MapReader& r, control::RobotConfig base =
 std::string robots_yaml(const Scenario& s);
 
 // Checks that depend on the whole scenario (starts free, goals inside the arena and free,
-// limits consistent). Errors name RobotSpec::start_key / goal_key. Throws ConfigError.
+// limits consistent). Errors name RobotSpec::start_from / goal_from. Throws core::InputError.
 void validate_scenario(const Scenario& s);
 
 }  // namespace smbc::sim

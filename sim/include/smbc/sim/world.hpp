@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "smbc/calibration/floor_pose.hpp"
-#include "smbc/control/grid.hpp"
+#include "smbc/core/grid.hpp"
 #include "smbc/sim/appearance.hpp"
 #include "smbc/sim/geometry.hpp"
 #include "smbc/sim/moving_obstacle.hpp"
@@ -32,7 +32,7 @@ struct World {
   Arena arena;
   std::vector<Shape> obstacles;                 // static
   std::vector<MovingObstacle> moving;
-  std::vector<control::OccupancyGrid> grids;
+  std::vector<core::OccupancyGrid> grids;
   // For the renderer only; entries missing at the end take ObstacleLook's defaults.
   std::vector<ObstacleLook> obstacle_looks;     // per static obstacle
   std::vector<ObstacleLook> moving_looks;       // per moving obstacle

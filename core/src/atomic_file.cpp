@@ -1,17 +1,17 @@
-#include "output.hpp"
+#include "smbc/core/atomic_file.hpp"
 
 #include <stdexcept>
 #include <system_error>
 #include <unistd.h>
 
-#include "errors.hpp"
+#include "smbc/core/input_error.hpp"
 
-namespace smbc::apps {
+namespace smbc::core {
 
 AtomicFile::AtomicFile(std::filesystem::path target)
     : target_(std::move(target)), temp_(target_.string() + ".tmp" + std::to_string(::getpid())) {
   out_.open(temp_, std::ios::binary | std::ios::trunc);
-  if (!out_) throw UsageError("cannot write '" + target_.string() + "'");
+  if (!out_) fail_file(target_.string(), "cannot write");
 }
 
 AtomicFile::~AtomicFile() {
@@ -48,13 +48,18 @@ void AtomicFile::commit_all(std::initializer_list<AtomicFile*> files) {
   }
 }
 
-void make_output_dir(const std::filesystem::path& dir) {
+void write_file_atomically(const std::filesystem::path& file, const std::string& text) {
+  AtomicFile f(file);
+  f.stream() << text;
+  f.commit();
+}
+
+void make_output_dir(const std::filesystem::path& dir, const std::string& argument) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec || !std::filesystem::is_directory(dir))
-    throw UsageError("argument --out: cannot create folder '" + dir.string() + "': " +
-                     (ec ? ec.message() : std::string("not a folder")));
-  if (::access(dir.c_str(), W_OK) != 0) throw UsageError("argument --out: folder '" + dir.string() + "' is not writable");
+    fail_argument(argument, "cannot create folder '" + dir.string() + "': " + (ec ? ec.message() : std::string("not a folder")));
+  if (::access(dir.c_str(), W_OK) != 0) fail_argument(argument, "folder '" + dir.string() + "' is not writable");
 }
 
-}  // namespace smbc::apps
+}  // namespace smbc::core

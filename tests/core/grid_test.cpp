@@ -1,4 +1,4 @@
-#include "smbc/control/grid.hpp"
+#include "smbc/core/grid.hpp"
 
 #include <gtest/gtest.h>
 
@@ -9,7 +9,7 @@
 #include <random>
 #include <stdexcept>
 
-namespace smbc::control {
+namespace smbc::core {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -220,4 +220,4 @@ TEST(DistanceToOccupied, HandCases) {
 }
 
 }  // namespace
-}  // namespace smbc::control
+}  // namespace smbc::core

@@ -1,5 +1,5 @@
 // Occupancy grid ray casting and distance queries; the algorithms are described in grid.hpp.
-#include "smbc/control/grid.hpp"
+#include "smbc/core/grid.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,7 +7,9 @@
 #include <stdexcept>
 #include <string>
 
-namespace smbc::control {
+#include "smbc/core/input_error.hpp"
+
+namespace smbc::core {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -40,15 +42,15 @@ OccupancyGrid make_grid(double origin_x, double origin_y, double resolution, int
 
 void validate(const OccupancyGrid& grid) {
   if (!std::isfinite(grid.resolution) || grid.resolution <= 0.0)
-    throw std::invalid_argument("grid.resolution: must be a positive number, got " + std::to_string(grid.resolution));
+    throw InputError::quantity("grid.resolution", "must be a positive number, got " + std::to_string(grid.resolution));
   if (!std::isfinite(grid.origin_x) || !std::isfinite(grid.origin_y))
-    throw std::invalid_argument("grid.origin: must be finite");
-  if (grid.width < 0) throw std::invalid_argument("grid.width: must not be negative, got " + std::to_string(grid.width));
+    throw InputError::quantity("grid.origin", "must be finite");
+  if (grid.width < 0) throw InputError::quantity("grid.width", "must not be negative, got " + std::to_string(grid.width));
   if (grid.height < 0)
-    throw std::invalid_argument("grid.height: must not be negative, got " + std::to_string(grid.height));
+    throw InputError::quantity("grid.height", "must not be negative, got " + std::to_string(grid.height));
   const std::size_t expected = static_cast<std::size_t>(grid.width) * static_cast<std::size_t>(grid.height);
   if (grid.cells.size() != expected)
-    throw std::invalid_argument("grid.cells: must hold width * height = " + std::to_string(expected) +
+    throw InputError::quantity("grid.cells", "must hold width * height = " + std::to_string(expected) +
                                 " cells, got " + std::to_string(grid.cells.size()));
 }
 
@@ -174,4 +176,4 @@ double distance_to_occupied(const OccupancyGrid& grid, Vec2 p, double search_rad
   return found ? std::sqrt(best2) * grid.resolution : kInf;
 }
 
-}  // namespace smbc::control
+}  // namespace smbc::core

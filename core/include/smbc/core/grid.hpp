@@ -25,9 +25,11 @@
 #include <optional>
 #include <vector>
 
-#include "smbc/control/types.hpp"
+#include <Eigen/Core>
 
-namespace smbc::control {
+namespace smbc::core {
+
+using Vec2 = Eigen::Vector2d;
 
 struct OccupancyGrid {
   double origin_x = 0.0;     // m, floor position of the lower-left corner of cell (0, 0)
@@ -58,7 +60,7 @@ struct OccupancyGrid {
 // A grid of width x height free cells.
 OccupancyGrid make_grid(double origin_x, double origin_y, double resolution, int width, int height);
 
-// Throws std::invalid_argument naming the field: resolution positive and finite, origin finite,
+// Throws InputError naming the quantity (grid.resolution, ...): resolution positive and finite, origin finite,
 // width and height non-negative, cells.size() == width * height.
 void validate(const OccupancyGrid& grid);
 
@@ -82,4 +84,4 @@ std::optional<double> cast_ray(const OccupancyGrid& grid, Vec2 origin, double an
 // considered: +infinity when there is none.
 double distance_to_occupied(const OccupancyGrid& grid, Vec2 p, double search_radius);
 
-}  // namespace smbc::control
+}  // namespace smbc::core

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <numbers>
 
-namespace smbc::control {
+namespace smbc::core {
 
 // Wraps into (-pi, pi].
 inline double wrap_angle(double a) {
@@ -25,4 +25,4 @@ inline double wrap_half(double a) {
 inline double deg_to_rad(double deg) { return deg * std::numbers::pi / 180.0; }
 inline double rad_to_deg(double rad) { return rad * 180.0 / std::numbers::pi; }
 
-}  // namespace smbc::control
+}  // namespace smbc::core

@@ -1,14 +1,14 @@
-#include "smbc/sim/yaml_reader.hpp"
+#include "smbc/core/yaml_reader.hpp"
 
 #include <gtest/gtest.h>
 
-using namespace smbc::sim;
+using namespace smbc::core;
 
 namespace {
 std::string error_of(const std::function<void()>& f) {
   try {
     f();
-  } catch (const ConfigError& e) {
+  } catch (const InputError& e) {
     return e.what();
   }
   return "";

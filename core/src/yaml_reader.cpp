@@ -1,36 +1,62 @@
-#include "smbc/sim/yaml_reader.hpp"
+#include "smbc/core/yaml_reader.hpp"
 
 #include <cmath>
 
-namespace smbc::sim {
+namespace smbc::core {
 
-void config_fail(const std::string& file, const std::string& key, const std::string& what) {
-  throw ConfigError(file + ": key '" + key + "': " + what);
+YAML::Node load_yaml_file(const std::filesystem::path& path) {
+  const std::string file = path.string();
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) fail_file(file, "cannot read: no such file");
+  if (!std::filesystem::is_regular_file(path, ec)) fail_file(file, "cannot read: not a regular file");
+  try {
+    return YAML::LoadFile(file);
+  } catch (const YAML::BadFile&) {
+    fail_file(file, "cannot read");
+  } catch (const YAML::Exception& e) {
+    fail_file(file, "not valid YAML: " + e.msg + " (line " + std::to_string(e.mark.line + 1) + ")");
+  }
+}
+
+std::string index_key(const std::string& key, std::size_t i) { return key + "[" + std::to_string(i) + "]"; }
+
+Eigen::Vector2d read_point(const YAML::Node& n, const std::string& file, const std::string& key) {
+  if (!n.IsSequence() || n.size() != 2) fail_key(file, key, "must be a point [x, y] in metres");
+  return {as_number(n[0], file, key + "[0]"), as_number(n[1], file, key + "[1]")};
+}
+
+std::vector<Eigen::Vector2d> read_points(const YAML::Node& n, const std::string& file, const std::string& key,
+                                         std::size_t min_count) {
+  if (!n.IsSequence() || n.size() < min_count)
+    fail_key(file, key, "must be a list of at least " + std::to_string(min_count) + " points [x, y]");
+  std::vector<Eigen::Vector2d> pts;
+  for (std::size_t i = 0; i < n.size(); ++i) pts.push_back(read_point(n[i], file, index_key(key, i)));
+  return pts;
 }
 
 double as_number(const YAML::Node& n, const std::string& file, const std::string& key) {
-  if (!n.IsScalar()) config_fail(file, key, "must be a number");
+  if (!n.IsScalar()) fail_key(file, key, "must be a number");
   double v = 0.0;
   try {
     v = n.as<double>();
   } catch (const YAML::Exception&) {
-    config_fail(file, key, "must be a number, got '" + n.Scalar() + "'");
+    fail_key(file, key, "must be a number, got '" + n.Scalar() + "'");
   }
-  if (!std::isfinite(v)) config_fail(file, key, "must be a finite number, got '" + n.Scalar() + "'");
+  if (!std::isfinite(v)) fail_key(file, key, "must be a finite number, got '" + n.Scalar() + "'");
   return v;
 }
 
 MapReader::MapReader(const YAML::Node& node, std::string path, std::string file)
     : node_(node), path_(std::move(path)), file_(std::move(file)) {
   if (!node_.IsMap()) {
-    if (path_.empty()) throw ConfigError(file_ + ": must be a YAML map of keys");
-    config_fail(file_, path_, "must be a map of keys");
+    if (path_.empty()) fail_file(file_, "must be a YAML map of keys");
+    fail_key(file_, path_, "must be a map of keys");
   }
 }
 
 std::string MapReader::key_path(const char* key) const { return path_.empty() ? key : path_ + "." + key; }
 
-void MapReader::fail(const char* key, const std::string& what) const { config_fail(file_, key_path(key), what); }
+void MapReader::fail(const char* key, const std::string& what) const { fail_key(file_, key_path(key), what); }
 
 bool MapReader::has(const char* key) const { return bool(node_[key]); }
 
@@ -99,8 +125,8 @@ std::string MapReader::string(const char* key) {
 void MapReader::done() const {
   for (const auto& kv : node_) {
     const std::string k = kv.first.as<std::string>();
-    if (!used_.count(k)) config_fail(file_, key_path(k.c_str()), "unknown key");
+    if (!used_.count(k)) fail_key(file_, key_path(k.c_str()), "unknown key");
   }
 }
 
-}  // namespace smbc::sim
+}  // namespace smbc::core

@@ -7,7 +7,7 @@
 #include <initializer_list>
 #include <string>
 
-namespace smbc::apps {
+namespace smbc::core {
 
 class AtomicFile {
  public:
@@ -32,7 +32,11 @@ class AtomicFile {
   void check_target() const;
 };
 
-// Creates the folder (and parents) or throws a runtime_error naming it.
-void make_output_dir(const std::filesystem::path& dir);
+// Writes `text` to `file` through an AtomicFile.
+void write_file_atomically(const std::filesystem::path& file, const std::string& text);
 
-}  // namespace smbc::apps
+// Creates the folder (and parents), or throws an InputError naming the command-line argument
+// it came from.
+void make_output_dir(const std::filesystem::path& dir, const std::string& argument = "--out");
+
+}  // namespace smbc::core

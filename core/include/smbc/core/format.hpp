@@ -1,0 +1,12 @@
+// The one number formatter of messages and text files.
+#pragma once
+
+#include <string>
+
+namespace smbc::core {
+
+// Shortest-looking decimal with `digits` significant digits, as std::ostream prints it
+// (0.1 -> "0.1", 1e-320 -> "9.99989e-321", inf -> "inf").
+std::string format_number(double v, int digits = 6);
+
+}  // namespace smbc::core
