@@ -73,15 +73,9 @@ void run_intrinsics(const IntrinsicsOptions& o) {
     core::fail_argument("--board", e.what());
   }
   calibration::IntrinsicsParams params;
-  if (o.model == "plumb_bob") {
-    params.model = calibration::DistortionModel::PlumbBob;
-  } else if (o.model == "rational") {
-    params.model = calibration::DistortionModel::Rational;
-  } else if (o.model == "fisheye") {
-    params.model = calibration::DistortionModel::Fisheye;
-  } else {
-    core::fail_argument("--model", "must be plumb_bob, rational or fisheye, got '" + o.model + "'");
-  }
+  const auto model = calibration::kDistortionModelNames.parse(o.model);
+  if (!model) core::fail_argument("--model", "must be " + calibration::kDistortionModelNames.choices() + ", got '" + o.model + "'");
+  params.model = *model;
 
   std::vector<calibration::BoardView> views;
   std::vector<std::string> missed;

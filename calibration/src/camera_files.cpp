@@ -7,22 +7,22 @@
 //   2. ROS camera_info YAML (the format camera_calibration writes and camera_info_manager reads),
 //      read and written with yaml-cpp; intrinsics only. Written with rectification_matrix = I and
 //      projection_matrix = [K | 0] (a monocular, unrectified camera); on load both are ignored.
-//   3. Every load checks every key and throws std::runtime_error "FILE: key 'KEY': what is wrong";
-//      every save writes a temporary file next to the target and renames it over the target, so a
-//      reader never sees a half-written file.
+//   3. Every load checks every key and throws core::InputError "FILE: key 'KEY': what is wrong";
+//      every save goes through core::AtomicFile, so a reader never sees a half-written file.
 #include <yaml-cpp/yaml.h>
 
 #include <array>
-#include <atomic>
 #include <cmath>
 #include <fstream>
 #include <opencv2/core.hpp>
-#include <random>
 #include <sstream>
 #include <stdexcept>
 #include <system_error>
 
 #include "smbc/calibration/camera_model.hpp"
+#include "smbc/core/atomic_file.hpp"
+#include "smbc/core/input_error.hpp"
+#include "smbc/core/yaml_reader.hpp"
 #include "smbc/core/format.hpp"
 
 namespace smbc::calibration {
@@ -31,12 +31,10 @@ namespace {
 namespace fs = std::filesystem;
 
 [[noreturn]] void fail(const fs::path& file, const std::string& key, const std::string& what) {
-  throw std::runtime_error(file.string() + ": key '" + key + "': " + what);
+  core::fail_key(file.string(), key, what);
 }
 
-[[noreturn]] void fail_file(const fs::path& file, const std::string& what) {
-  throw std::runtime_error(file.string() + ": " + what);
-}
+[[noreturn]] void fail_file(const fs::path& file, const std::string& what) { core::fail_file(file.string(), what); }
 
 std::string read_text(const fs::path& file) {
   std::error_code ec;
@@ -47,31 +45,6 @@ std::string read_text(const fs::path& file) {
   s << in.rdbuf();
   if (in.bad()) fail_file(file, "cannot read calibration file");
   return s.str();
-}
-
-// Writes `text` to a unique temporary name in the target's folder, then renames it over `file`.
-void write_atomically(const fs::path& file, const std::string& text) {
-  static std::atomic<unsigned> counter{0};
-  std::random_device rd;
-  const fs::path tmp = file.string() + ".tmp-" + std::to_string(rd()) + "-" + std::to_string(counter++);
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out << text;
-    out.flush();
-    if (!out) {
-      out.close();
-      std::error_code ec;
-      fs::remove(tmp, ec);
-      fail_file(file, "cannot write calibration file (temporary " + tmp.string() + ")");
-    }
-  }
-  std::error_code ec;
-  fs::rename(tmp, file, ec);
-  if (ec) {
-    std::error_code ignored;
-    fs::remove(tmp, ignored);
-    fail_file(file, "cannot write calibration file: " + ec.message());
-  }
 }
 
 // The checks of validate(Intrinsics), phrased with the file's keys. K is row-major 3x3.
@@ -101,8 +74,8 @@ Intrinsics make_intrinsics(const fs::path& file, int width, int height, const st
   k.distortion = dist;
   try {
     validate(k);
-  } catch (const std::invalid_argument& e) {
-    fail_file(file, e.what());  // not reached after the checks above; kept as a guard
+  } catch (const core::InputError& e) {
+    throw e.located(file.string());  // not reached after the checks above; kept as a guard
   }
   return k;
 }
@@ -111,7 +84,7 @@ Intrinsics make_intrinsics(const fs::path& file, int width, int height, const st
 
 cv::FileNode cv_required(const cv::FileStorage& fs, const fs::path& file, const char* key) {
   cv::FileNode n = fs[key];
-  if (n.empty() || n.isNone()) fail(file, key, "missing");
+  if (n.empty() || n.isNone()) fail(file, key, "is required");
   return n;
 }
 
@@ -212,8 +185,8 @@ CalibrationFile load_calibration_yaml(const fs::path& file) {
 
   try {
     CameraModel(out.intrinsics, T);  // validates the pose
-  } catch (const std::invalid_argument& e) {
-    fail_file(file, e.what());
+  } catch (const core::InputError& e) {
+    throw e.located(file.string());
   }
   out.camera_from_world = T;
   return out;
@@ -265,112 +238,67 @@ void save_calibration_yaml(const CalibrationFile& c, const fs::path& file) {
   } catch (const cv::Exception& e) {
     fail_file(file, "cannot write calibration file: " + e.err);
   }
-  write_atomically(file, text);
+  core::write_file_atomically(file, text);
 }
 
 // ---- ROS camera_info -------------------------------------------------------------------------
 
 namespace {
 
-YAML::Node ros_required(const YAML::Node& root, const fs::path& file, const char* key) {
-  YAML::Node n = root[key];
-  if (!n || n.IsNull()) fail(file, key, "missing");
-  return n;
-}
-
-int ros_int(const YAML::Node& n, const fs::path& file, const std::string& key) {
-  if (!n.IsScalar()) fail(file, key, "must be an integer");
-  try {
-    return n.as<int>();
-  } catch (const YAML::Exception&) {
-    fail(file, key, "must be an integer, got '" + n.Scalar() + "'");
-  }
-}
-
-int ros_positive_int(const YAML::Node& root, const fs::path& file, const char* key) {
-  const int v = ros_int(ros_required(root, file, key), file, key);
-  if (v <= 0) fail(file, key, "must be positive, got " + std::to_string(v));
+int positive_integer(core::MapReader& r, const char* key) {
+  r.node(key);
+  const int v = r.integer(key, 0);
+  if (v <= 0) r.fail(key, "must be positive, got " + std::to_string(v));
   return v;
 }
 
 // {rows: R, cols: C, data: [R*C numbers]}, row-major.
-std::vector<double> ros_matrix(const YAML::Node& root, const fs::path& file, const char* key, int rows, int cols) {
-  const YAML::Node n = ros_required(root, file, key);
+std::vector<double> ros_matrix(core::MapReader& root, const char* key, int rows, int cols) {
   const std::string shape = std::to_string(rows) + "x" + std::to_string(cols);
-  if (!n.IsMap()) fail(file, key, "must be a " + shape + " matrix {rows, cols, data}");
-  const std::string k = key;
-  const auto dimension = [&](const char* name) {
-    const YAML::Node d = n[name];
-    if (!d || d.IsNull()) fail(file, k + "." + name, "missing");
-    return ros_int(d, file, k + "." + name);
-  };
-  const int r = dimension("rows");
-  const int c = dimension("cols");
-  if (r != rows || c != cols) {
-    fail(file, key, "must be a " + shape + " matrix, got rows: " + std::to_string(r) + ", cols: " + std::to_string(c));
-  }
-  const YAML::Node data = n["data"];
-  if (!data || !data.IsSequence()) fail(file, k + ".data", "missing or not a list");
-  if (data.size() != static_cast<std::size_t>(rows * cols)) {
-    fail(file, k + ".data", "must have " + std::to_string(rows * cols) + " numbers, got " + std::to_string(data.size()));
-  }
+  const YAML::Node n = root.node(key);
+  if (!n.IsMap()) root.fail(key, "must be a " + shape + " matrix {rows, cols, data}");
+  core::MapReader m(n, root.key_path(key), root.file());
+  m.node("rows");
+  m.node("cols");
+  const int r = m.integer("rows", 0), c = m.integer("cols", 0);
+  if (r != rows || c != cols)
+    root.fail(key, "must be a " + shape + " matrix, got rows: " + std::to_string(r) + ", cols: " + std::to_string(c));
+  const YAML::Node data = m.node("data");
+  m.done();
+  if (!data.IsSequence()) m.fail("data", "must be a list");
+  if (data.size() != static_cast<std::size_t>(rows * cols))
+    m.fail("data", "must have " + std::to_string(rows * cols) + " numbers, got " + std::to_string(data.size()));
   std::vector<double> v;
   v.reserve(data.size());
-  for (std::size_t i = 0; i < data.size(); ++i) {
-    const YAML::Node e = data[i];
-    double x = 0.0;
-    try {
-      if (!e.IsScalar()) throw YAML::Exception(YAML::Mark::null_mark(), "");
-      x = e.as<double>();
-    } catch (const YAML::Exception&) {
-      fail(file, k + ".data", "element " + std::to_string(i) + " must be a number");
-    }
-    if (!std::isfinite(x)) fail(file, k + ".data", "element " + std::to_string(i) + " must be finite, got " + core::format_number(x));
-    v.push_back(x);
-  }
+  for (std::size_t i = 0; i < data.size(); ++i) v.push_back(core::as_number(data[i], root.file(), core::index_key(m.key_path("data"), i)));
   return v;
 }
 
 }  // namespace
 
 Intrinsics load_camera_info(const fs::path& file) {
-  const std::string text = read_text(file);
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    fail_file(file, "cannot parse YAML: " + e.msg + " (line " + std::to_string(e.mark.line + 1) + ")");
-  }
-  if (!root.IsMap()) fail_file(file, "must be a YAML map of keys (ROS camera_info)");
+  core::MapReader root(core::load_yaml_file(file), "", file.string());
+  const int width = positive_integer(root, "image_width");
+  const int height = positive_integer(root, "image_height");
+  root.string("camera_name", "");
+  const DistortionModel model = root.choice("distortion_model", kRosDistortionModelNames, DistortionModel::PlumbBob);
+  root.node("distortion_model");  // required, though the choice has a fallback
 
-  const int width = ros_positive_int(root, file, "image_width");
-  const int height = ros_positive_int(root, file, "image_height");
-
-  const YAML::Node model_node = ros_required(root, file, "distortion_model");
-  if (!model_node.IsScalar()) fail(file, "distortion_model", "must be plumb_bob, rational_polynomial or equidistant");
-  const std::string model_name = model_node.Scalar();
-  DistortionModel model = DistortionModel::PlumbBob;
-  if (model_name == "plumb_bob") {
-    model = DistortionModel::PlumbBob;
-  } else if (model_name == "rational_polynomial") {
-    model = DistortionModel::Rational;
-  } else if (model_name == "equidistant") {
-    model = DistortionModel::Fisheye;
-  } else {
-    fail(file, "distortion_model", "must be plumb_bob, rational_polynomial or equidistant, got '" + model_name + "'");
-  }
-
-  const std::vector<double> Kv = ros_matrix(root, file, "camera_matrix", 3, 3);
+  const std::vector<double> Kv = ros_matrix(root, "camera_matrix", 3, 3);
   std::array<double, 9> K{};
   std::copy(Kv.begin(), Kv.end(), K.begin());
 
   const int n = static_cast<int>(distortion_count(model));
-  const YAML::Node dn = ros_required(root, file, "distortion_coefficients");
+  const YAML::Node dn = root.node("distortion_coefficients");
   if (dn.IsMap() && dn["cols"] && dn["cols"].IsScalar() && dn["cols"].Scalar() != std::to_string(n)) {
-    fail(file, "distortion_coefficients",
-         "distortion_model '" + model_name + "' needs " + std::to_string(n) + " coefficients, got cols: " + dn["cols"].Scalar());
+    root.fail("distortion_coefficients", "distortion_model '" + std::string(kRosDistortionModelNames.name(model)) +
+                                             "' needs " + std::to_string(n) + " coefficients, got cols: " + dn["cols"].Scalar());
   }
-  const std::vector<double> dist = ros_matrix(root, file, "distortion_coefficients", 1, n);
+  const std::vector<double> dist = ros_matrix(root, "distortion_coefficients", 1, n);
+  // Written as I and [K | 0] for a monocular camera; not needed to undistort.
+  root.optional_node("rectification_matrix");
+  root.optional_node("projection_matrix");
+  root.done();
   return make_intrinsics(file, width, height, K, dist, model, "distortion_coefficients");
 }
 
@@ -391,15 +319,13 @@ void save_camera_info(const Intrinsics& k, const fs::path& file, const std::stri
   out << YAML::Key << "camera_name" << YAML::Value << camera_name;
   matrix(out, "camera_matrix", 3, 3, {k.fx, 0.0, k.cx, 0.0, k.fy, k.cy, 0.0, 0.0, 1.0});
   out << YAML::Key << "distortion_model" << YAML::Value
-      << (k.model == DistortionModel::Rational  ? "rational_polynomial"
-          : k.model == DistortionModel::Fisheye ? "equidistant"
-                                                : "plumb_bob");
+      << std::string(kRosDistortionModelNames.name(k.model));
   matrix(out, "distortion_coefficients", 1, static_cast<int>(k.distortion.size()), k.distortion);
   matrix(out, "rectification_matrix", 3, 3, {1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0});
   matrix(out, "projection_matrix", 3, 4, {k.fx, 0.0, k.cx, 0.0, 0.0, k.fy, k.cy, 0.0, 0.0, 0.0, 1.0, 0.0});
   out << YAML::EndMap;
   if (!out.good()) fail_file(file, "cannot write calibration file: " + out.GetLastError());
-  write_atomically(file, std::string(out.c_str()) + "\n");
+  core::write_file_atomically(file, std::string(out.c_str()) + "\n");
 }
 
 }  // namespace smbc::calibration

@@ -7,92 +7,59 @@
 #include <opencv2/calib3d.hpp>
 #include <stdexcept>
 
+#include "smbc/core/angle.hpp"
+#include "smbc/core/format.hpp"
+#include "smbc/core/yaml_reader.hpp"
+
 namespace smbc::calibration {
 
 namespace fs = std::filesystem;
 
-namespace {
-
-[[noreturn]] void fail(const fs::path& file, const std::string& key, const std::string& what) {
-  throw std::runtime_error(file.string() + ": key '" + key + "': " + what);
-}
-
-double number(const YAML::Node& n, const fs::path& file, const std::string& key) {
-  if (!n || !n.IsScalar()) fail(file, key, n ? "must be a number" : "is required");
-  double v = 0.0;
-  try {
-    v = n.as<double>();
-  } catch (const YAML::Exception&) {
-    fail(file, key, "must be a number, got '" + n.Scalar() + "'");
-  }
-  if (!std::isfinite(v)) fail(file, key, "must be a finite number");
-  return v;
-}
-
-YAML::Node load(const fs::path& file) {
-  if (!fs::is_regular_file(file)) throw std::runtime_error(file.string() + ": cannot read: no such file");
-  try {
-    return YAML::LoadFile(file.string());
-  } catch (const YAML::Exception& e) {
-    throw std::runtime_error(file.string() + ": not valid YAML: " + e.msg);
-  }
-}
-
-void only_keys(const YAML::Node& map, std::initializer_list<const char*> keys, const fs::path& file, const std::string& at) {
-  for (const auto& kv : map) {
-    const std::string k = kv.first.as<std::string>();
-    bool known = false;
-    for (const char* key : keys) known |= k == key;
-    if (!known) fail(file, at.empty() ? k : at + "." + k, "unknown key");
-  }
-}
-
-}  // namespace
-
-FloorTags load_floor_tags(const fs::path& file) {
-  const YAML::Node root = load(file);
-  if (!root.IsMap()) throw std::runtime_error(file.string() + ": must be a YAML map with 'tags'");
-  only_keys(root, {"family", "tags"}, file, "");
+FloorTags load_floor_tags(const fs::path& path) {
+  const std::string file = path.string();
+  core::MapReader root(core::load_yaml_file(path), "", file);
   FloorTags out;
-  if (root["family"]) out.family = root["family"].as<std::string>();
-  const YAML::Node tags = root["tags"];
-  if (!tags || !tags.IsSequence() || tags.size() == 0) fail(file, "tags", "must be a non-empty list of {id, x, y, yaw_deg, size}");
+  out.family = root.string("family", out.family);
+  const YAML::Node tags = root.node("tags");
+  if (!tags.IsSequence() || tags.size() == 0)
+    root.fail("tags", "must be a non-empty list of {id, x, y, yaw_deg, size}");
+  root.done();
   for (std::size_t i = 0; i < tags.size(); ++i) {
-    const std::string at = "tags[" + std::to_string(i) + "]";
-    const YAML::Node t = tags[i];
-    if (!t.IsMap()) fail(file, at, "must be a map {id, x, y, yaw_deg, size}");
-    only_keys(t, {"id", "x", "y", "yaw_deg", "size"}, file, at);
+    core::MapReader t(tags[i], core::index_key("tags", i), file);
     FloorTag tag;
-    const double id = number(t["id"], file, at + ".id");
-    if (id < 0 || id != std::floor(id)) fail(file, at + ".id", "must be a non-negative integer");
+    const double id = t.number("id");
+    if (id < 0 || id != std::floor(id) || id > 1e9) t.fail("id", "must be a non-negative integer");
     tag.id = static_cast<int>(id);
-    tag.centre = {number(t["x"], file, at + ".x"), number(t["y"], file, at + ".y")};
-    tag.yaw = t["yaw_deg"] ? number(t["yaw_deg"], file, at + ".yaw_deg") * std::numbers::pi / 180.0 : 0.0;
-    tag.size = number(t["size"], file, at + ".size");
-    if (!(tag.size > 0.0)) fail(file, at + ".size", "must be positive, got " + std::to_string(tag.size));
+    tag.centre = {t.number("x"), t.number("y")};
+    tag.yaw = core::deg_to_rad(t.number("yaw_deg", 0.0));
+    tag.size = t.number("size");
+    if (!(tag.size > 0.0)) t.fail("size", "must be positive, got " + core::format_number(tag.size));
+    t.done();
     for (const auto& other : out.tags)
-      if (other.id == tag.id) fail(file, at + ".id", "id " + std::to_string(tag.id) + " is listed twice");
+      if (other.id == tag.id) t.fail("id", "id " + std::to_string(tag.id) + " is listed twice");
     out.tags.push_back(tag);
   }
   return out;
 }
 
-std::vector<FloorCorrespondence> load_point_pairs(const fs::path& file) {
-  const YAML::Node root = load(file);
-  const YAML::Node pts = root.IsMap() ? root["points"] : YAML::Node();
-  if (!pts || !pts.IsSequence()) fail(file, "points", "must be a list of {pixel: [u, v], floor: [x, y]}");
+std::vector<FloorCorrespondence> load_point_pairs(const fs::path& path) {
+  const std::string file = path.string();
+  core::MapReader root(core::load_yaml_file(path), "", file);
+  const YAML::Node pts = root.node("points");
+  if (!pts.IsSequence()) root.fail("points", "must be a list of {pixel: [u, v], floor: [x, y]}");
+  root.done();
   std::vector<FloorCorrespondence> out;
   for (std::size_t i = 0; i < pts.size(); ++i) {
-    const std::string at = "points[" + std::to_string(i) + "]";
-    if (!pts[i].IsMap()) fail(file, at, "must be a map {pixel, floor}");
-    only_keys(pts[i], {"pixel", "floor"}, file, at);
-    const YAML::Node px = pts[i]["pixel"], fl = pts[i]["floor"];
-    if (!px || !px.IsSequence() || px.size() != 2) fail(file, at + ".pixel", "must be [u, v] in pixels");
-    if (!fl || !fl.IsSequence() || (fl.size() != 2 && fl.size() != 3)) fail(file, at + ".floor", "must be [x, y] or [x, y, z] in metres");
+    core::MapReader r(pts[i], core::index_key("points", i), file);
+    const YAML::Node px = r.node("pixel"), fl = r.node("floor");
+    if (!px.IsSequence() || px.size() != 2) r.fail("pixel", "must be [u, v] in pixels");
+    if (!fl.IsSequence() || (fl.size() != 2 && fl.size() != 3)) r.fail("floor", "must be [x, y] or [x, y, z] in metres");
+    r.done();
+    const std::string pk = r.key_path("pixel"), fk = r.key_path("floor");
     FloorCorrespondence c;
-    c.pixel = {number(px[0], file, at + ".pixel[0]"), number(px[1], file, at + ".pixel[1]")};
-    c.floor = {number(fl[0], file, at + ".floor[0]"), number(fl[1], file, at + ".floor[1]"),
-               fl.size() == 3 ? number(fl[2], file, at + ".floor[2]") : 0.0};
+    c.pixel = core::read_point(px, file, pk);
+    c.floor = {core::as_number(fl[0], file, fk + "[0]"), core::as_number(fl[1], file, fk + "[1]"),
+               fl.size() == 3 ? core::as_number(fl[2], file, fk + "[2]") : 0.0};
     out.push_back(c);
   }
   return out;

@@ -1,5 +1,6 @@
 #include "smbc/core/format.hpp"
 
+#include <charconv>
 #include <sstream>
 
 namespace smbc::core {
@@ -9,6 +10,12 @@ std::string format_number(double v, int digits) {
   s.precision(digits);
   s << v;
   return s.str();
+}
+
+std::string format_exact(double v) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
 }
 
 }  // namespace smbc::core

@@ -14,118 +14,72 @@
 #include <string_view>
 #include <vector>
 
+#include "smbc/core/format.hpp"
+#include "smbc/core/yaml_reader.hpp"
+
 namespace smbc::sim {
 namespace {
 
 namespace fs = std::filesystem;
 
-class MapFile {
- public:
-  explicit MapFile(const fs::path& file) : file_(file) {}
-
-  [[noreturn]] void fail(const std::string& what) const { throw std::runtime_error(file_.string() + ": " + what); }
-  [[noreturn]] void fail(std::string_view key, const std::string& what) const {
-    fail("key '" + std::string(key) + "': " + what);
-  }
-
-  const fs::path& path() const { return file_; }
-
- private:
-  fs::path file_;
-};
-
-// How a node looks, for messages: its text as written, or its kind.
-std::string describe(const YAML::Node& node) {
-  if (!node.IsDefined() || node.IsNull()) return "nothing";
-  if (node.IsSequence()) return "a sequence";
-  if (node.IsMap()) return "a mapping";
-  return node.Scalar();
-}
-
-double number(const MapFile& f, std::string_view key, const YAML::Node& node) {
-  double v = 0.0;
-  if (!node.IsScalar() || !YAML::convert<double>::decode(node, v))
-    f.fail(key, "must be a number, got " + describe(node));
-  if (!std::isfinite(v)) f.fail(key, "must be a finite number, got " + describe(node));
-  return v;
-}
-
-double required_number(const MapFile& f, const YAML::Node& root, std::string_view key) {
-  const YAML::Node node = root[std::string(key)];
-  if (!node.IsDefined()) f.fail(key, "missing");
-  return number(f, key, node);
-}
-
-double threshold(const MapFile& f, const YAML::Node& root, std::string_view key, double fallback) {
-  const YAML::Node node = root[std::string(key)];
-  if (!node.IsDefined()) return fallback;
-  const double v = number(f, key, node);
-  if (v < 0.0 || v > 1.0) f.fail(key, "must be between 0 and 1, got " + describe(node));
-  return v;
-}
-
-bool negate_flag(const MapFile& f, const YAML::Node& root) {
-  const YAML::Node node = root["negate"];
-  if (!node.IsDefined()) return false;
+// map_server's negate: 0 or 1 (true and false are accepted too).
+bool negate_flag(core::MapReader& r) {
+  const YAML::Node node = r.optional_node("negate");
+  if (!node) return false;
   int i = 0;
   bool b = false;
   if (node.IsScalar() && YAML::convert<int>::decode(node, i) && (i == 0 || i == 1)) return i == 1;
   if (node.IsScalar() && YAML::convert<bool>::decode(node, b)) return b;
-  f.fail("negate", "must be 0 or 1, got " + describe(node));
+  r.fail("negate", "must be 0 or 1, got '" + (node.IsScalar() ? node.Scalar() : std::string("a collection")) + "'");
 }
+
+double threshold(core::MapReader& r, const char* key, double fallback) {
+  const double v = r.number(key, fallback);
+  if (v < 0.0 || v > 1.0) r.fail(key, "must be between 0 and 1, got " + core::format_number(v));
+  return v;
+}
+
+enum class MapMode { Trinary, Scale };
+constexpr core::Names<MapMode, 2> kMapModes({{{MapMode::Trinary, "trinary"}, {MapMode::Scale, "scale"}}});
 
 }  // namespace
 
 core::OccupancyGrid load_ros_map(const fs::path& yaml_file) {
-  const MapFile f(yaml_file);
+  const std::string file = yaml_file.string();
 
   // 1. The YAML keys.
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(yaml_file.string());
-  } catch (const YAML::BadFile&) {
-    f.fail("cannot open the file");
-  } catch (const YAML::Exception& e) {
-    f.fail("line " + std::to_string(e.mark.line + 1) + ", column " + std::to_string(e.mark.column + 1) + ": " +
-           e.msg);
-  }
-  if (!root.IsMap()) f.fail("must be a YAML mapping of map_server keys, got " + describe(root));
+  core::MapReader r(core::load_yaml_file(yaml_file), "", file);
+  const std::string image_key = r.string("image");
+  if (image_key.empty()) r.fail("image", "must be a file name");
 
-  const YAML::Node image_node = root["image"];
-  if (!image_node.IsDefined()) f.fail("image", "missing");
-  if (!image_node.IsScalar() || image_node.Scalar().empty())
-    f.fail("image", "must be a file name, got " + describe(image_node));
+  const double resolution = r.number("resolution");
+  if (resolution <= 0.0) r.fail("resolution", "must be a positive number, got " + core::format_number(resolution));
 
-  const double resolution = required_number(f, root, "resolution");
-  if (resolution <= 0.0) f.fail("resolution", "must be a positive number, got " + describe(root["resolution"]));
-
-  const YAML::Node origin = root["origin"];
-  if (!origin.IsDefined()) f.fail("origin", "missing");
+  const YAML::Node origin = r.node("origin");
   if (!origin.IsSequence() || origin.size() != 3)
-    f.fail("origin", "must be a sequence [x, y, yaw], got " + describe(origin) +
-                         (origin.IsSequence() ? " of " + std::to_string(origin.size()) + " items" : ""));
-  const double origin_x = number(f, "origin", origin[0]);
-  const double origin_y = number(f, "origin", origin[1]);
-  const double origin_yaw = number(f, "origin", origin[2]);
+    r.fail("origin", "must be a sequence [x, y, yaw]" +
+                         (origin.IsSequence() ? ", got " + std::to_string(origin.size()) + " items" : std::string()));
+  const std::string ok = r.key_path("origin");
+  const double origin_x = core::as_number(origin[0], file, ok + "[0]");
+  const double origin_y = core::as_number(origin[1], file, ok + "[1]");
+  const double origin_yaw = core::as_number(origin[2], file, ok + "[2]");
   if (origin_yaw != 0.0)
-    f.fail("origin", "rotated maps are not supported (yaw must be 0, got " + describe(origin[2]) + ")");
+    r.fail("origin", "rotated maps are not supported (yaw must be 0, got " + core::format_number(origin_yaw) + ")");
 
-  const bool negate = negate_flag(f, root);
-  const double occupied_thresh = threshold(f, root, "occupied_thresh", 0.65);
-  const double free_thresh = threshold(f, root, "free_thresh", 0.196);
+  const bool negate = negate_flag(r);
+  const double occupied_thresh = threshold(r, "occupied_thresh", 0.65);
+  const double free_thresh = threshold(r, "free_thresh", 0.196);
   if (free_thresh > occupied_thresh)
-    f.fail("free_thresh", "must not exceed occupied_thresh (" + describe(root["occupied_thresh"]) + "), got " +
-                              describe(root["free_thresh"]));
+    r.fail("free_thresh", "must not exceed occupied_thresh (" + core::format_number(occupied_thresh) + "), got " +
+                              core::format_number(free_thresh));
 
   // Both modes give the same occupied cells: scale differs from trinary only in the
   // in-between (here free) cells and in reading alpha as unknown (here free too).
-  if (const YAML::Node mode = root["mode"]; mode.IsDefined()) {
-    if (!mode.IsScalar() || (mode.Scalar() != "trinary" && mode.Scalar() != "scale"))
-      f.fail("mode", "must be 'trinary' or 'scale', got '" + describe(mode) + "'");
-  }
+  r.choice("mode", kMapModes, MapMode::Trinary);
+  r.done();
 
   // 2. The image, one value per pixel.
-  const fs::path image_name = image_node.Scalar();
+  const fs::path image_name = image_key;
   const fs::path image_path = image_name.is_absolute() ? image_name : yaml_file.parent_path() / image_name;
   // Read the bytes here and decode them: cv::imread would log a missing file to stderr.
   cv::Mat image;
@@ -138,9 +92,9 @@ core::OccupancyGrid load_ros_map(const fs::path& yaml_file) {
       image.release();
     }
   }
-  if (image.empty()) f.fail("image", "cannot read image '" + image_path.string() + "'");
+  if (image.empty()) r.fail("image", "cannot read image '" + image_path.string() + "'");
   if (image.depth() != CV_8U)
-    f.fail("image", "image '" + image_path.string() + "' must have 8 bits per channel");
+    r.fail("image", "image '" + image_path.string() + "' must have 8 bits per channel");
   const int channels = image.channels();
   const int colour_channels = channels == 4 ? 3 : channels == 2 ? 1 : channels;
 

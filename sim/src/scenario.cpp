@@ -2,10 +2,10 @@
 
 #include <cmath>
 #include <fstream>
-#include <iomanip>
 #include <sstream>
 
 #include "smbc/core/angle.hpp"
+#include "smbc/core/format.hpp"
 #include "smbc/calibration/tag_family.hpp"
 #include "smbc/sim/grid_map.hpp"
 
@@ -171,34 +171,172 @@ control::ControllerParams read_controller_params(core::MapReader& r, control::Co
   return p;
 }
 
+namespace {
+
+// Numbers as the shortest text that reads back exactly; strings always quoted, so that a name
+// like "agent #1: left", "~" or "true" reads back as itself.
+YAML::Emitter& num(YAML::Emitter& out, const char* key, double v) {
+  return out << YAML::Key << key << YAML::Value << core::format_exact(v);
+}
+// Angles in degrees, as people write them: 15 digits give back the radians within 1e-15 and
+// write 60, not 59.99999999999999.
+YAML::Emitter& deg(YAML::Emitter& out, const char* key, double rad) {
+  return out << YAML::Key << key << YAML::Value << core::format_number(core::rad_to_deg(rad), 15);
+}
+YAML::Emitter& str(YAML::Emitter& out, const char* key, const std::string& v) {
+  return out << YAML::Key << key << YAML::Value << YAML::DoubleQuoted << v;
+}
+// A name from an enum's table: plain.
+YAML::Emitter& name(YAML::Emitter& out, const char* key, std::string_view v) {
+  return out << YAML::Key << key << YAML::Value << std::string(v);
+}
+
+}  // namespace
+
 std::string robots_yaml(const Scenario& sc) {
-  std::ostringstream y;
-  y << std::setprecision(10);
   const auto& c = sc.controller;
-  y << "# Robots and controller of scenario '" << sc.name << "', written by smbc.\n";
-  y << "controller:\n  type: " << control::to_string(c.kind) << "\n  v_max: " << c.velocity.v_max
-    << "\n  accel: " << c.velocity.accel << "\n  goal_tolerance: " << c.goal_tolerance << "\n  k_att: " << c.dtg.k_att
-    << "\n  k_rep: " << c.k_rep << "\n  dtg_d_r: " << c.dtg.d_r << "\n  dtg_d_phi: " << c.dtg.d_phi
-    << "\n  oa_d_r: " << c.oa.d_r << "\n  oa_d_phi: " << c.oa.d_phi
-    << "\n  weight: " << (c.oa.weight == control::WeightShape::Linear ? "linear" : "cosine")
-    << "\n  side_hysteresis: " << c.oa.side_hysteresis << "\n  d_safe: " << c.oa.d_safe
-    << "\n  stop_margin: " << c.oa.stop_margin << "\n  gamma_max_deg: " << core::rad_to_deg(c.oa.gamma_max)
-    << "\n  goal_mask: " << (c.goal_mask ? "true" : "false") << "\n  obstacle_min_scale: " << c.velocity.obstacle_min_scale
-    << "\n  motion_d_r: " << c.motion.d_r << "\n  motion_d_phi: " << c.motion.d_phi << "\n  lookahead: " << c.motion.lookahead
-    << "\n  max_ref_error: " << c.motion.max_ref_error << "\n";
-  y << "robots:\n";
+  YAML::Emitter out;
+  out << YAML::Comment("Robots and controller of scenario '" + sc.name + "', written by smbc.");
+  out << YAML::BeginMap << YAML::Key << "controller" << YAML::Value << YAML::BeginMap;
+  name(out, "type", control::to_string(c.kind));
+  num(out, "v_max", c.velocity.v_max);
+  num(out, "accel", c.velocity.accel);
+  num(out, "goal_tolerance", c.goal_tolerance);
+  num(out, "k_att", c.dtg.k_att);
+  num(out, "k_rep", c.k_rep);
+  num(out, "dtg_d_r", c.dtg.d_r);
+  num(out, "dtg_d_phi", c.dtg.d_phi);
+  num(out, "oa_d_r", c.oa.d_r);
+  num(out, "oa_d_phi", c.oa.d_phi);
+  name(out, "weight", c.oa.weight == control::WeightShape::Linear ? "linear" : "cosine");
+  num(out, "side_hysteresis", c.oa.side_hysteresis);
+  num(out, "d_safe", c.oa.d_safe);
+  num(out, "stop_margin", c.oa.stop_margin);
+  deg(out, "gamma_max_deg", c.oa.gamma_max);
+  out << YAML::Key << "goal_mask" << YAML::Value << c.goal_mask;
+  num(out, "obstacle_min_scale", c.velocity.obstacle_min_scale);
+  num(out, "motion_d_r", c.motion.d_r);
+  num(out, "motion_d_phi", c.motion.d_phi);
+  num(out, "lookahead", c.motion.lookahead);
+  num(out, "max_ref_error", c.motion.max_ref_error);
+  out << YAML::EndMap;
+  out << YAML::Key << "robots" << YAML::Value << YAML::BeginSeq;
   for (const auto& r : sc.robots) {
     const auto& k = r.config;
     const auto& t = r.look.tag;
-    y << "  - name: " << r.name << "\n    goal: {x: " << r.goal.x() << ", y: " << r.goal.y() << "}\n"
-      << "    robot: {axle_length: " << k.axle_length << ", wheel_radius: " << k.wheel_radius
-      << ", body_radius: " << k.body_radius << ", max_wheel_speed: " << k.max_wheel_speed
-      << ", max_wheel_accel: " << k.max_wheel_accel << "}\n"
-      << "    tag: {family: " << t.family << ", id: " << t.id << ", size: " << t.size << ", offset: [" << t.offset.x()
-      << ", " << t.offset.y() << "], yaw_deg: " << core::rad_to_deg(t.yaw) << "}\n"
-      << "    look: {height: " << r.look.height << "}\n";
+    out << YAML::BeginMap;
+    str(out, "name", r.name);
+    out << YAML::Key << "goal" << YAML::Value << YAML::Flow << YAML::BeginMap;
+    num(num(out, "x", r.goal.x()), "y", r.goal.y()) << YAML::EndMap;
+    out << YAML::Key << "robot" << YAML::Value << YAML::Flow << YAML::BeginMap;
+    num(out, "axle_length", k.axle_length);
+    num(out, "wheel_radius", k.wheel_radius);
+    num(out, "body_radius", k.body_radius);
+    num(out, "max_wheel_speed", k.max_wheel_speed);
+    num(out, "max_wheel_accel", k.max_wheel_accel);
+    out << YAML::EndMap;
+    out << YAML::Key << "tag" << YAML::Value << YAML::Flow << YAML::BeginMap;
+    str(out, "family", t.family);
+    out << YAML::Key << "id" << YAML::Value << t.id;
+    num(out, "size", t.size);
+    out << YAML::Key << "offset" << YAML::Value << YAML::Flow << YAML::BeginSeq << core::format_exact(t.offset.x())
+        << core::format_exact(t.offset.y()) << YAML::EndSeq;
+    deg(out, "yaw_deg", t.yaw);
+    out << YAML::EndMap;
+    out << YAML::Key << "look" << YAML::Value << YAML::Flow << YAML::BeginMap;
+    num(out, "height", r.look.height);
+    // [r, g, b] as files write colours; stored BGR.
+    out << YAML::Key << "rgb" << YAML::Value << YAML::Flow << YAML::BeginSeq << core::format_exact(r.look.colour[2])
+        << core::format_exact(r.look.colour[1]) << core::format_exact(r.look.colour[0]) << YAML::EndSeq;
+    out << YAML::EndMap << YAML::EndMap;
   }
-  return y.str();
+  out << YAML::EndSeq << YAML::EndMap;
+  if (!out.good()) throw std::runtime_error("robots.yaml: " + out.GetLastError());
+  return std::string(out.c_str()) + "\n";
+}
+
+namespace {
+
+// One entry of a scenario's robots (simulated: with start and noise) or of robots.yaml (without).
+RobotSpec read_robot_spec(core::MapReader& r, const control::RobotConfig& robot_defaults, std::size_t i, bool simulated) {
+  const std::string& file = r.file();
+  RobotSpec spec;
+  spec.name = r.string("name", "robot" + std::to_string(i));
+  if (simulated) {
+    core::MapReader st(r.node("start"), r.key_path("start"), file);
+    spec.start = {st.number("x"), st.number("y"), core::wrap_angle(core::deg_to_rad(st.number("yaw_deg", 0.0)))};
+    st.done();
+  }
+  {
+    core::MapReader g(r.node("goal"), r.key_path("goal"), file);
+    spec.goal = {g.number("x"), g.number("y")};
+    g.done();
+  }
+  spec.config = robot_defaults;
+  if (YAML::Node rc = r.optional_node("robot")) {
+    core::MapReader rr(rc, r.key_path("robot"), file);
+    spec.config = read_robot_config(rr, robot_defaults);
+    rr.done();
+  }
+  if (YAML::Node nn; simulated && (nn = r.optional_node("noise"))) {
+    core::MapReader nr(nn, r.key_path("noise"), file);
+    spec.noise.wheel_speed_std = nr.non_negative("wheel_speed_std", 0.0);
+    spec.noise.pose_std = nr.non_negative("pose_std", 0.0);
+    nr.done();
+  }
+  spec.look.tag.id = static_cast<int>(i);
+  if (YAML::Node ln = r.optional_node("look")) {
+    core::MapReader lr(ln, r.key_path("look"), file);
+    spec.look.height = lr.positive("height", spec.look.height);
+    spec.look.colour = read_rgb(lr, "rgb", spec.look.colour);
+    lr.done();
+  }
+  if (YAML::Node tn = r.optional_node("tag")) {
+    core::MapReader tr(tn, r.key_path("tag"), file);
+    spec.look.tag.family = tr.string("family", spec.look.tag.family);
+    spec.look.tag.id = tr.integer("id", spec.look.tag.id);
+    spec.look.tag.size = tr.positive("size", spec.look.tag.size);
+    if (YAML::Node o = tr.optional_node("offset")) spec.look.tag.offset = read_point(o, file, tr.key_path("offset"));
+    spec.look.tag.yaw = core::deg_to_rad(tr.number("yaw_deg", 0.0));
+    tr.done();
+  }
+  try {
+    validate_tag_fits(spec.look, spec.config.body_radius, r.key_path("tag"));
+  } catch (const core::InputError& e) {
+    throw e.located(file);
+  } catch (const std::invalid_argument& e) {
+    core::fail_key(file, r.key_path("tag"), e.what());
+  }
+  spec.start_from.key = r.key_path("start");
+  spec.goal_from.key = r.key_path("goal");
+  return spec;
+}
+
+}  // namespace
+
+RobotsFile load_robots_yaml(const std::filesystem::path& path) {
+  const std::string file = path.string();
+  core::MapReader top(core::load_yaml_file(path), "", file);
+  RobotsFile out;
+  if (YAML::Node c = top.optional_node("controller")) {
+    core::MapReader r(c, "controller", file);
+    out.controller = read_controller_params(r);
+    r.done();
+  }
+  const YAML::Node robots = top.node("robots");
+  if (!robots.IsSequence() || robots.size() == 0) core::fail_key(file, "robots", "must be a non-empty list");
+  for (std::size_t i = 0; i < robots.size(); ++i) {
+    core::MapReader r(robots[i], index_key("robots", i), file);
+    out.robots.push_back(read_robot_spec(r, {}, i, false));
+    r.done();
+    try {
+      control::validate(out.controller, out.robots.back().config);
+    } catch (const core::InputError& e) {
+      throw e.located(file);
+    }
+  }
+  top.done();
+  return out;
 }
 
 Scenario load_scenario(const std::filesystem::path& path) {
@@ -249,21 +387,13 @@ Scenario load_scenario(const std::filesystem::path& path) {
       rig.height_px = r.integer("height_px", rig.height_px);
       rig.target = Vec2(0.5 * (s.world.arena.xmin + s.world.arena.xmax), 0.5 * (s.world.arena.ymin + s.world.arena.ymax));
       if (YAML::Node t = r.optional_node("target")) rig.target = read_point(t, file, r.key_path("target"));
-      const std::string model = r.string("model", "plumb_bob");
-      if (model == "plumb_bob") {
-        rig.model = calibration::DistortionModel::PlumbBob;
-      } else if (model == "rational") {
-        rig.model = calibration::DistortionModel::Rational;
-      } else if (model == "fisheye") {
-        rig.model = calibration::DistortionModel::Fisheye;
-      } else {
-        r.fail("model", "must be plumb_bob, rational or fisheye, got '" + model + "'");
-      }
+      rig.model = r.choice("model", calibration::kDistortionModelNames, rig.model);
       const std::size_t n = calibration::distortion_count(rig.model);
       rig.distortion.assign(n, 0.0);
       if (YAML::Node d = r.optional_node("distortion")) {
         if (!d.IsSequence() || d.size() != n)
-          r.fail("distortion", "the " + model + " model takes " + std::to_string(n) + " coefficients");
+          r.fail("distortion", "the " + std::string(calibration::kDistortionModelNames.name(rig.model)) + " model takes " +
+                                   std::to_string(n) + " coefficients");
         for (std::size_t k = 0; k < n; ++k)
           rig.distortion[k] = core::as_number(d[k], file, index_key(r.key_path("distortion"), k));
       }
@@ -303,57 +433,8 @@ Scenario load_scenario(const std::filesystem::path& path) {
   if (!robots.IsSequence() || robots.size() == 0) core::fail_key(file, "robots", "must be a non-empty list");
   for (std::size_t i = 0; i < robots.size(); ++i) {
     core::MapReader r(robots[i], index_key("robots", i), file);
-    RobotSpec spec;
-    spec.name = r.string("name", "robot" + std::to_string(i));
-    {
-      core::MapReader st(r.node("start"), r.key_path("start"), file);
-      spec.start = {st.number("x"), st.number("y"), core::wrap_angle(core::deg_to_rad(st.number("yaw_deg", 0.0)))};
-      st.done();
-    }
-    {
-      core::MapReader g(r.node("goal"), r.key_path("goal"), file);
-      spec.goal = {g.number("x"), g.number("y")};
-      g.done();
-    }
-    spec.config = robot_defaults;
-    if (YAML::Node rc = r.optional_node("robot")) {
-      core::MapReader rr(rc, r.key_path("robot"), file);
-      spec.config = read_robot_config(rr, robot_defaults);
-      rr.done();
-    }
-    if (YAML::Node nn = r.optional_node("noise")) {
-      core::MapReader nr(nn, r.key_path("noise"), file);
-      spec.noise.wheel_speed_std = nr.non_negative("wheel_speed_std", 0.0);
-      spec.noise.pose_std = nr.non_negative("pose_std", 0.0);
-      nr.done();
-    }
-    spec.look.tag.id = static_cast<int>(i);
-    if (YAML::Node ln = r.optional_node("look")) {
-      core::MapReader lr(ln, r.key_path("look"), file);
-      spec.look.height = lr.positive("height", spec.look.height);
-      spec.look.colour = read_rgb(lr, "rgb", spec.look.colour);
-      lr.done();
-    }
-    if (YAML::Node tn = r.optional_node("tag")) {
-      core::MapReader tr(tn, r.key_path("tag"), file);
-      spec.look.tag.family = tr.string("family", spec.look.tag.family);
-      spec.look.tag.id = tr.integer("id", spec.look.tag.id);
-      spec.look.tag.size = tr.positive("size", spec.look.tag.size);
-      if (YAML::Node o = tr.optional_node("offset")) spec.look.tag.offset = read_point(o, file, tr.key_path("offset"));
-      spec.look.tag.yaw = core::deg_to_rad(tr.number("yaw_deg", 0.0));
-      tr.done();
-    }
-    try {
-      validate_tag_fits(spec.look, spec.config.body_radius, r.key_path("tag"));
-    } catch (const core::InputError& e) {
-      throw e.located(file);
-    } catch (const std::invalid_argument& e) {
-      core::fail_key(file, r.key_path("tag"), e.what());
-    }
-    spec.start_from.key = r.key_path("start");
-    spec.goal_from.key = r.key_path("goal");
+    s.robots.push_back(read_robot_spec(r, robot_defaults, i, true));
     r.done();
-    s.robots.push_back(std::move(spec));
   }
   top.done();
   validate_scenario(s);

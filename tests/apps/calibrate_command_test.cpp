@@ -422,7 +422,7 @@ TEST(CalibrateFloorBadInput, CalibFileWithoutIntrinsics) {
              "   data: [ -3., 2., 2.6 ]\n");
   const fs::path out = d.path() / "out.yaml";
   expect_bad_input(run(floor_args(frame(), d.path() / "pose_only.yaml", "--floor-tags " + quote(kFloorTags), out)), out,
-                   {"pose_only.yaml", "image_width", "missing"});
+                   {"pose_only.yaml", "image_width", "is required"});
 }
 
 // ---- 5. check --------------------------------------------------------------------------------

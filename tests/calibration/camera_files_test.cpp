@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include "smbc/core/input_error.hpp"
+
 #include <atomic>
 #include <filesystem>
 #include <fstream>
@@ -32,10 +34,10 @@ class CameraFiles : public ::testing::Test {
     return p;
   }
 
-  std::string runtime_error_of(const std::function<void()>& f) const {
+  std::string input_error_of(const std::function<void()>& f) const {
     try {
       f();
-    } catch (const std::runtime_error& e) {
+    } catch (const smbc::core::InputError& e) {
       return e.what();
     }
     return "";
@@ -207,11 +209,11 @@ TEST_F(CameraFiles, LoadAcceptsAColumnOfEightCoefficientsAsRational) {
 TEST_F(CameraFiles, LoadErrorsNameTheFileAndTheKey) {
   const auto error_for = [&](const std::string& name, const std::string& text) {
     const fs::path f = write(name, text);
-    return std::make_pair(f.string(), runtime_error_of([&] { load_camera_yaml(f); }));
+    return std::make_pair(f.string(), input_error_of([&] { load_camera_yaml(f); }));
   };
   {
     const auto [f, e] = error_for("no_k.yaml", replaced(kOpenCvYaml, "camera_matrix:", "camera_matrixx:"));
-    EXPECT_EQ(e, f + ": key 'camera_matrix': missing");
+    EXPECT_EQ(e, f + ": key 'camera_matrix': is required");
   }
   {
     const auto [f, e] = error_for("k_2x3.yaml", replaced(replaced(kOpenCvYaml, "rows: 3\n   cols: 3\n   dt: d\n   data: [ 5.1e+02",
@@ -241,17 +243,17 @@ TEST_F(CameraFiles, LoadErrorsNameTheFileAndTheKey) {
   }
   {
     const auto [f, e] = error_for("no_t.yaml", replaced(kOpenCvYaml, "camera_from_world_translation", "translation"));
-    EXPECT_EQ(e, f + ": key 'camera_from_world_translation': missing");
+    EXPECT_EQ(e, f + ": key 'camera_from_world_translation': is required");
   }
   {
     const auto [f, e] = error_for("extra_key.yaml", kOpenCvYaml + "extra: 1\n");
     EXPECT_EQ(e, "") << "unknown keys are ignored, as OpenCV's own readers do";
   }
   const fs::path missing = temp("does_not_exist.yaml");
-  EXPECT_EQ(runtime_error_of([&] { load_camera_yaml(missing); }), missing.string() + ": cannot read calibration file");
-  EXPECT_EQ(runtime_error_of([&] { load_camera_yaml(dir_); }), dir_.string() + ": cannot read calibration file");
+  EXPECT_EQ(input_error_of([&] { load_camera_yaml(missing); }), missing.string() + ": cannot read calibration file");
+  EXPECT_EQ(input_error_of([&] { load_camera_yaml(dir_); }), dir_.string() + ": cannot read calibration file");
   const fs::path garbage = write("garbage.yaml", "%YAML:1.0\n---\ncamera_matrix: [ 1, 2\n");
-  EXPECT_NE(runtime_error_of([&] { load_camera_yaml(garbage); }).find(garbage.string() + ": cannot parse calibration file"),
+  EXPECT_NE(input_error_of([&] { load_camera_yaml(garbage); }).find(garbage.string() + ": cannot parse calibration file"),
             std::string::npos);
 }
 
@@ -295,11 +297,11 @@ TEST_F(CameraFiles, LoadsWhatRosCameraCalibrationWrites) {
 TEST_F(CameraFiles, CameraInfoErrorsNameTheFileAndTheKey) {
   const auto error_for = [&](const std::string& name, const std::string& text) {
     const fs::path f = write(name, text);
-    return std::make_pair(f.string(), runtime_error_of([&] { load_camera_info(f); }));
+    return std::make_pair(f.string(), input_error_of([&] { load_camera_info(f); }));
   };
   {
     const auto [f, e] = error_for("no_k.yaml", replaced(kRosYaml, "camera_matrix:", "kamera_matrix:"));
-    EXPECT_EQ(e, f + ": key 'camera_matrix': missing");
+    EXPECT_EQ(e, f + ": key 'camera_matrix': is required");
   }
   {
     const auto [f, e] = error_for("k8.yaml", replaced(kRosYaml, "248.9, 0, 0, 1]", "248.9, 0, 0]"));
@@ -323,7 +325,7 @@ TEST_F(CameraFiles, CameraInfoErrorsNameTheFileAndTheKey) {
   }
   {
     const auto [f, e] = error_for("bad_number.yaml", replaced(kRosYaml, "[-0.3263,", "[minus,"));
-    EXPECT_EQ(e, f + ": key 'distortion_coefficients.data': element 0 must be a number");
+    EXPECT_EQ(e, f + ": key 'distortion_coefficients.data[0]': must be a number, got 'minus'");
   }
   {
     const auto [f, e] = error_for("width.yaml", replaced(kRosYaml, "image_width: 640", "image_width: -640"));
@@ -331,17 +333,17 @@ TEST_F(CameraFiles, CameraInfoErrorsNameTheFileAndTheKey) {
   }
   {
     const auto [f, e] = error_for("list.yaml", "- 1\n- 2\n");
-    EXPECT_EQ(e, f + ": must be a YAML map of keys (ROS camera_info)");
+    EXPECT_EQ(e, f + ": must be a YAML map of keys");
   }
   const fs::path missing = temp("nope.yaml");
-  EXPECT_EQ(runtime_error_of([&] { load_camera_info(missing); }), missing.string() + ": cannot read calibration file");
+  EXPECT_EQ(input_error_of([&] { load_camera_info(missing); }), missing.string() + ": cannot read: no such file");
 }
 
 TEST_F(CameraFiles, SavingToAMissingFolderFailsWithTheFileName) {
   const fs::path file = temp("no/such/folder/camera.yaml");
-  EXPECT_EQ(runtime_error_of([&] { save_camera_yaml(example_camera(DistortionModel::PlumbBob), file); }).rfind(file.string() + ": cannot write", 0),
+  EXPECT_EQ(input_error_of([&] { save_camera_yaml(example_camera(DistortionModel::PlumbBob), file); }).rfind(file.string() + ": cannot write", 0),
             0u);
-  EXPECT_EQ(runtime_error_of([&] { save_camera_info(example_camera(DistortionModel::PlumbBob).intrinsics(), file); }).rfind(file.string() + ": cannot write", 0),
+  EXPECT_EQ(input_error_of([&] { save_camera_info(example_camera(DistortionModel::PlumbBob).intrinsics(), file); }).rfind(file.string() + ": cannot write", 0),
             0u);
   EXPECT_FALSE(fs::exists(file));
 }
@@ -358,7 +360,7 @@ TEST_F(CameraFiles, IntrinsicsOnlyFilesLoadAsCalibrationButNotAsCamera) {
   try {
     load_camera_yaml(file);
     FAIL() << "a file without the floor pose loaded as a camera";
-  } catch (const std::runtime_error& e) {
+  } catch (const smbc::core::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("camera_from_world_rotation"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find(file.string()), std::string::npos) << e.what();
   }

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include "smbc/core/input_error.hpp"
+
 #include <filesystem>
 #include <fstream>
 #include <unistd.h>
@@ -112,7 +114,7 @@ TEST(FloorPose, FilesAndTheirErrors) {
   auto error_of = [&](const fs::path& f) {
     try {
       calibration::load_floor_tags(f);
-    } catch (const std::runtime_error& e) {
+    } catch (const smbc::core::InputError& e) {
       return std::string(e.what());
     }
     return std::string();

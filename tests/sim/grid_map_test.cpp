@@ -1,5 +1,7 @@
 #include "smbc/sim/grid_map.hpp"
 
+#include "smbc/core/input_error.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cstdint>
@@ -104,11 +106,11 @@ class GridMapTest : public ::testing::Test {
     std::ofstream(p) << text;
     return p;
   }
-  // Loads, expecting a std::runtime_error; returns its message.
+  // Loads, expecting a core::InputError; returns its message.
   static std::string error_of(const fs::path& yaml) {
     try {
       load_ros_map(yaml);
-    } catch (const std::runtime_error& e) {
+    } catch (const smbc::core::InputError& e) {
       return e.what();
     }
     return "no error";
@@ -195,28 +197,28 @@ TEST_F(GridMapTest, ErrorsNameFileAndKey) {
   EXPECT_EQ(error_of(y), y.string() + ": key 'resolution': must be a positive number, got -1");
 
   y = write_yaml("e.yaml", base);
-  EXPECT_EQ(error_of(y), y.string() + ": key 'resolution': missing");
+  EXPECT_EQ(error_of(y), y.string() + ": key 'resolution': is required");
 
   y = write_yaml("e.yaml", base + "resolution: fine\n");
-  EXPECT_EQ(error_of(y), y.string() + ": key 'resolution': must be a number, got fine");
+  EXPECT_EQ(error_of(y), y.string() + ": key 'resolution': must be a number, got 'fine'");
 
   y = write_yaml("e.yaml", base + "resolution: .inf\n");
-  EXPECT_EQ(error_of(y), y.string() + ": key 'resolution': must be a finite number, got .inf");
+  EXPECT_EQ(error_of(y), y.string() + ": key 'resolution': must be a finite number, got '.inf'");
 
   y = write_yaml("e.yaml", "image: missing.pgm\nresolution: 0.1\norigin: [0, 0, 0]\n");
   EXPECT_EQ(error_of(y), y.string() + ": key 'image': cannot read image '" + (dir_ / "maps" / "missing.pgm").string() + "'");
 
   y = write_yaml("e.yaml", "resolution: 0.1\norigin: [0, 0, 0]\n");
-  EXPECT_EQ(error_of(y), y.string() + ": key 'image': missing");
+  EXPECT_EQ(error_of(y), y.string() + ": key 'image': is required");
 
   y = write_yaml("e.yaml", "image: a.pgm\nresolution: 0.1\norigin: [0, 0, 0.5]\n");
   EXPECT_EQ(error_of(y), y.string() + ": key 'origin': rotated maps are not supported (yaw must be 0, got 0.5)");
 
   y = write_yaml("e.yaml", "image: a.pgm\nresolution: 0.1\norigin: [0, 0]\n");
-  EXPECT_EQ(error_of(y), y.string() + ": key 'origin': must be a sequence [x, y, yaw], got a sequence of 2 items");
+  EXPECT_EQ(error_of(y), y.string() + ": key 'origin': must be a sequence [x, y, yaw], got 2 items");
 
   y = write_yaml("e.yaml", "image: a.pgm\nresolution: 0.1\norigin: [0, .nan, 0]\n");
-  EXPECT_EQ(error_of(y), y.string() + ": key 'origin': must be a finite number, got .nan");
+  EXPECT_EQ(error_of(y), y.string() + ": key 'origin[1]': must be a finite number, got '.nan'");
 
   y = write_yaml("e.yaml", base + "resolution: 0.1\noccupied_thresh: 1.5\n");
   EXPECT_EQ(error_of(y), y.string() + ": key 'occupied_thresh': must be between 0 and 1, got 1.5");
@@ -228,21 +230,22 @@ TEST_F(GridMapTest, ErrorsNameFileAndKey) {
   EXPECT_EQ(error_of(y), y.string() + ": key 'free_thresh': must not exceed occupied_thresh (0.6), got 0.7");
 
   y = write_yaml("e.yaml", base + "resolution: 0.1\nnegate: 2\n");
-  EXPECT_EQ(error_of(y), y.string() + ": key 'negate': must be 0 or 1, got 2");
+  EXPECT_EQ(error_of(y), y.string() + ": key 'negate': must be 0 or 1, got '2'");
 
   y = write_yaml("e.yaml", base + "resolution: 0.1\nmode: raw\n");
-  EXPECT_EQ(error_of(y), y.string() + ": key 'mode': must be 'trinary' or 'scale', got 'raw'");
+  EXPECT_EQ(error_of(y), y.string() + ": key 'mode': must be trinary or scale, got 'raw'");
 
   y = write_yaml("e.yaml", "image: [a, b\n");
   const std::string parse = error_of(y);
-  EXPECT_EQ(parse.rfind(y.string() + ": line ", 0), 0u) << parse;
+  EXPECT_EQ(parse.rfind(y.string() + ": not valid YAML: ", 0), 0u) << parse;
+  EXPECT_NE(parse.find("(line 2)"), std::string::npos) << parse;
   EXPECT_EQ(parse.find('\n'), std::string::npos) << parse;
 
   y = write_yaml("e.yaml", "- 1\n- 2\n");
-  EXPECT_EQ(error_of(y), y.string() + ": must be a YAML mapping of map_server keys, got a sequence");
+  EXPECT_EQ(error_of(y), y.string() + ": must be a YAML map of keys");
 
   const fs::path none = dir_ / "maps" / "none.yaml";
-  EXPECT_EQ(error_of(none), none.string() + ": cannot open the file");
+  EXPECT_EQ(error_of(none), none.string() + ": cannot read: no such file");
 
   // Not an image at all.
   std::ofstream(dir_ / "maps" / "junk.pgm") << "not an image";

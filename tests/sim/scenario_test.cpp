@@ -6,10 +6,13 @@
 
 #include <gtest/gtest.h>
 
+#include "smbc/calibration/tag_family.hpp"
 #include "smbc/core/angle.hpp"
+#include "smbc/core/input_error.hpp"
 
 #include "test_support.hpp"
 
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -620,40 +623,117 @@ TEST(ScenarioErrors, RobotsEmptyOrMissing) {
 }  // namespace smbc::sim
 
 // robots.yaml (written for runs on recorded frames) reads back into the same parameters: the
-// writer and the reader are one mapping.
-TEST(RobotsYaml, ControllerAndRobotsReadBack) {
+// writer and the reader are one mapping. Every field, random values, awkward names.
+TEST(RobotsYaml, EveryFieldReadsBackWithAwkwardNames) {
   using namespace smbc::sim;
-  Scenario s;
-  s.controller.kind = smbc::control::ControllerKind::PaperLiteral;
-  s.controller.velocity.v_max = 0.27;
-  s.controller.oa.d_safe = 0.45;
-  s.controller.oa.weight = smbc::control::WeightShape::Linear;
-  s.controller.oa.gamma_max = 0.9;
-  s.controller.goal_mask = false;
-  s.controller.motion.lookahead = 0.15;
-  RobotSpec r;
-  r.name = std::string("bot");
-  r.goal = {1.5, 2.5};
-  r.config.body_radius = 0.12;
-  r.look.tag.id = 7;
-  r.look.tag.size = 0.07;
-  s.robots.push_back(r);
-  const YAML::Node root = YAML::Load(robots_yaml(s));
-  smbc::core::MapReader c(root["controller"], "controller", "robots.yaml");
-  const smbc::control::ControllerParams p = read_controller_params(c);
-  EXPECT_NO_THROW(c.done());
-  EXPECT_EQ(p.kind, s.controller.kind);
-  EXPECT_DOUBLE_EQ(p.velocity.v_max, 0.27);
-  EXPECT_DOUBLE_EQ(p.oa.d_safe, 0.45);
-  EXPECT_EQ(p.oa.weight, smbc::control::WeightShape::Linear);
-  EXPECT_NEAR(p.oa.gamma_max, 0.9, 1e-9);
-  EXPECT_FALSE(p.goal_mask);
-  EXPECT_DOUBLE_EQ(p.motion.lookahead, 0.15);
-  const YAML::Node bot = root["robots"][0];
-  EXPECT_EQ(bot["name"].as<std::string>(), "bot");
-  smbc::core::MapReader rc(bot["robot"], "robots[0].robot", "robots.yaml");
-  EXPECT_DOUBLE_EQ(read_robot_config(rc).body_radius, 0.12);
-  EXPECT_NO_THROW(rc.done());
-  EXPECT_EQ(bot["tag"]["id"].as<int>(), 7);
-  EXPECT_DOUBLE_EQ(bot["tag"]["size"].as<double>(), 0.07);
+  namespace control = smbc::control;
+  const std::vector<std::string> names = {"agent #1: left", "  leading spaces", "quote \" and ' here", "ünïcødé ロボット",
+                                          "~", "true", "- dash", "[x]", "{y}", "null", "", "two\nlines", "tab\there"};
+  std::mt19937_64 rng(7);
+  auto u = [&](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); };
+  smbc::test::TempDir tmp;
+  for (int trial = 0; trial < 20; ++trial) {
+    Scenario s;
+    s.name = names[static_cast<std::size_t>(trial) % names.size()];
+    auto& c = s.controller;
+    c.kind = std::array{control::ControllerKind::Smc, control::ControllerKind::PaperLiteral,
+                        control::ControllerKind::PotentialField}[static_cast<std::size_t>(trial % 3)];
+    c.k_rep = u(0.01, 5);
+    c.goal_tolerance = u(0.01, 0.2);
+    c.goal_mask = trial % 2 == 0;
+    c.dtg.k_att = u(0.1, 3);
+    c.dtg.d_r = u(0, 5);
+    c.dtg.d_phi = u(0, 5);
+    c.oa.d_r = u(0, 5);
+    c.oa.d_phi = u(0, 5);
+    c.oa.weight = trial % 2 ? control::WeightShape::Linear : control::WeightShape::Cosine;
+    c.oa.side_hysteresis = u(0, 0.9);
+    c.oa.stop_margin = u(0, 0.1);
+    c.oa.gamma_max = u(0, 1.5);
+    c.velocity.accel = u(0.1, 2);
+    c.velocity.obstacle_min_scale = u(0.05, 1);
+    c.motion.d_r = u(0, 10);
+    c.motion.d_phi = u(0, 10);
+    c.motion.lookahead = u(0.01, 0.5);
+    c.motion.max_ref_error = u(0.01, 0.5);
+    for (int k = 0; k < 1 + trial % 3; ++k) {
+      RobotSpec r;
+      r.name = names[static_cast<std::size_t>(trial + 3 * k + 1) % names.size()];
+      r.goal = {u(-10, 10), u(-10, 10)};
+      r.config.axle_length = u(0.05, 0.6);
+      r.config.wheel_radius = u(0.01, 0.2);
+      r.config.body_radius = u(0.1, 0.4);
+      r.config.max_wheel_speed = u(0.5, 2);
+      r.config.max_wheel_accel = u(0.5, 5);
+      const auto& families = smbc::calibration::tag_families();
+      r.look.tag.family = families[static_cast<std::size_t>(trial + k) % families.size()];
+      r.look.tag.id = static_cast<int>(rng() % 20);
+      r.look.tag.offset = {u(-0.02, 0.02), u(-0.02, 0.02)};
+      r.look.tag.size = u(0.2, 0.4) * (r.config.body_radius - 0.03);
+      r.look.tag.yaw = u(-3, 3);
+      r.look.height = u(0.01, 0.3);
+      r.look.colour = {std::floor(u(0, 255)), std::floor(u(0, 255)), std::floor(u(0, 255))};
+      s.robots.push_back(r);
+    }
+    c.velocity.v_max = u(0.1, 0.5);
+    c.oa.d_safe = 0.4 + c.oa.stop_margin + 0.01 + u(0, 1);
+
+    const fs::path f = tmp.write("robots" + std::to_string(trial) + ".yaml", robots_yaml(s));
+    const RobotsFile back = load_robots_yaml(f);
+    const auto& b = back.controller;
+    EXPECT_EQ(b.kind, c.kind);
+    EXPECT_EQ(b.k_rep, c.k_rep);
+    EXPECT_EQ(b.goal_tolerance, c.goal_tolerance);
+    EXPECT_EQ(b.goal_mask, c.goal_mask);
+    EXPECT_EQ(b.dtg.k_att, c.dtg.k_att);
+    EXPECT_EQ(b.dtg.d_r, c.dtg.d_r);
+    EXPECT_EQ(b.dtg.d_phi, c.dtg.d_phi);
+    EXPECT_EQ(b.oa.d_r, c.oa.d_r);
+    EXPECT_EQ(b.oa.d_phi, c.oa.d_phi);
+    EXPECT_EQ(b.oa.weight, c.oa.weight);
+    EXPECT_EQ(b.oa.side_hysteresis, c.oa.side_hysteresis);
+    EXPECT_EQ(b.oa.d_safe, c.oa.d_safe);
+    EXPECT_EQ(b.oa.stop_margin, c.oa.stop_margin);
+    EXPECT_NEAR(b.oa.gamma_max, c.oa.gamma_max, 1e-14);  // written in degrees
+    EXPECT_EQ(b.velocity.v_max, c.velocity.v_max);
+    EXPECT_EQ(b.velocity.accel, c.velocity.accel);
+    EXPECT_EQ(b.velocity.obstacle_min_scale, c.velocity.obstacle_min_scale);
+    EXPECT_EQ(b.motion.d_r, c.motion.d_r);
+    EXPECT_EQ(b.motion.d_phi, c.motion.d_phi);
+    EXPECT_EQ(b.motion.lookahead, c.motion.lookahead);
+    EXPECT_EQ(b.motion.max_ref_error, c.motion.max_ref_error);
+    ASSERT_EQ(back.robots.size(), s.robots.size());
+    for (std::size_t k = 0; k < s.robots.size(); ++k) {
+      const RobotSpec& w = s.robots[k];
+      const RobotSpec& r = back.robots[k];
+      EXPECT_EQ(r.name, w.name);
+      EXPECT_EQ(r.goal, w.goal);
+      EXPECT_EQ(r.config.axle_length, w.config.axle_length);
+      EXPECT_EQ(r.config.wheel_radius, w.config.wheel_radius);
+      EXPECT_EQ(r.config.body_radius, w.config.body_radius);
+      EXPECT_EQ(r.config.max_wheel_speed, w.config.max_wheel_speed);
+      EXPECT_EQ(r.config.max_wheel_accel, w.config.max_wheel_accel);
+      EXPECT_EQ(r.look.tag.family, w.look.tag.family);
+      EXPECT_EQ(r.look.tag.id, w.look.tag.id);
+      EXPECT_EQ(r.look.tag.size, w.look.tag.size);
+      EXPECT_EQ(r.look.tag.offset, w.look.tag.offset);
+      EXPECT_NEAR(r.look.tag.yaw, w.look.tag.yaw, 1e-14);  // written in degrees
+      EXPECT_EQ(r.look.height, w.look.height);
+      EXPECT_EQ(r.look.colour, w.look.colour);
+    }
+  }
+}
+
+// A robots.yaml with a start (the simulator's) is refused: the file is not a scenario.
+TEST(RobotsYaml, RefusesSimulatorKeys) {
+  smbc::test::TempDir tmp;
+  const std::filesystem::path f = tmp.write("r.yaml", "robots:\n  - goal: {x: 1, y: 1}\n    start: {x: 0, y: 0}\n");
+  try {
+    smbc::sim::load_robots_yaml(f);
+    FAIL() << "accepted";
+  } catch (const smbc::core::InputError& e) {
+    EXPECT_EQ(e.file(), f.string());
+    EXPECT_EQ(e.key(), "robots[0].start");
+    EXPECT_EQ(e.problem(), "unknown key");
+  }
 }

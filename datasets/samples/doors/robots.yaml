@@ -1,4 +1,4 @@
-# Robots and controller of scenario 'doors', written by smbc synth.
+# Robots and controller of scenario 'doors', written by smbc.
 controller:
   type: smc
   v_max: 0.3
@@ -22,8 +22,8 @@ controller:
   lookahead: 0.2
   max_ref_error: 0.1
 robots:
-  - name: agent
+  - name: "agent"
     goal: {x: 5.5, y: 2}
     robot: {axle_length: 0.2, wheel_radius: 0.03, body_radius: 0.1, max_wheel_speed: 0.4, max_wheel_accel: 2}
-    tag: {family: tag36h11, id: 0, size: 0.08, offset: [0, 0], yaw_deg: 0}
-    look: {height: 0.08}
+    tag: {family: "tag36h11", id: 0, size: 0.08, offset: [0, 0], yaw_deg: 0}
+    look: {height: 0.08, rgb: [70, 70, 70]}

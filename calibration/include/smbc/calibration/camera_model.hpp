@@ -23,6 +23,8 @@
 #include <string>
 #include <vector>
 
+#include "smbc/core/names.hpp"
+
 namespace smbc::calibration {
 
 enum class DistortionModel {
@@ -33,6 +35,13 @@ enum class DistortionModel {
 
 std::size_t distortion_count(DistortionModel model);  // 5, 8 or 4
 
+// The names in scenario files and on the command line, and those of ROS camera_info.
+inline constexpr core::Names<DistortionModel, 3> kDistortionModelNames({{
+    {DistortionModel::PlumbBob, "plumb_bob"}, {DistortionModel::Rational, "rational"}, {DistortionModel::Fisheye, "fisheye"}}});
+inline constexpr core::Names<DistortionModel, 3> kRosDistortionModelNames({{{DistortionModel::PlumbBob, "plumb_bob"},
+                                                                            {DistortionModel::Rational, "rational_polynomial"},
+                                                                            {DistortionModel::Fisheye, "equidistant"}}});
+
 struct Intrinsics {
   int width = 0;   // px
   int height = 0;  // px
@@ -42,7 +51,7 @@ struct Intrinsics {
   std::vector<double> distortion = std::vector<double>(5, 0.0);  // 5 or 8, OpenCV order
 };
 
-// Throws std::invalid_argument naming the field ("camera.fx: must be positive, got 0").
+// Throws core::InputError naming the field ("camera.fx: must be positive, got 0").
 void validate(const Intrinsics& k);
 
 // A synthetic overhead rig: the camera `height` m above the floor point `target`, its optical
@@ -91,7 +100,7 @@ class CameraModel {
 // Calibration files: OpenCV FileStorage YAML with the keys OpenCV's calibration sample writes
 // (image_width, image_height, camera_matrix, distortion_coefficients, avg_reprojection_error)
 // plus ours for the floor pose: camera_from_world_rotation (3x3), camera_from_world_translation
-// (3x1, m). Errors throw std::runtime_error naming the file and the key.
+// (3x1, m). Errors throw core::InputError naming the file and the key.
 CameraModel load_camera_yaml(const std::filesystem::path& file);  // the floor pose is required
 
 // The same file where the floor pose may be missing (after `smbc calibrate intrinsics`).

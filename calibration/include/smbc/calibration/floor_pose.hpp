@@ -31,7 +31,7 @@ struct FloorTags {
 };
 
 // floor.yaml: {family: tag36h11, tags: [{id: 0, x: 0.5, y: 0.5, yaw_deg: 0, size: 0.1}, ...]}.
-// Throws std::runtime_error "FILE: key 'tags[2].size': must be positive, got -1" style errors.
+// Throws core::InputError "FILE: key 'tags[2].size': must be positive, got -1" style errors.
 FloorTags load_floor_tags(const std::filesystem::path& file);
 
 // Pixel/floor pairs: {points: [{pixel: [u, v], floor: [x, y]} or floor: [x, y, z], ...]}.

@@ -9,4 +9,8 @@ namespace smbc::core {
 // (0.1 -> "0.1", 1e-320 -> "9.99989e-321", inf -> "inf").
 std::string format_number(double v, int digits = 6);
 
+// The shortest decimal that reads back as exactly v (std::to_chars): 0.1 -> "0.1", not
+// "0.10000000000000001". For files that are read again.
+std::string format_exact(double v);
+
 }  // namespace smbc::core

@@ -18,7 +18,7 @@
 
 namespace smbc::sim {
 
-// Throws std::runtime_error with one line naming the file, the key and what is wrong, e.g.
+// Throws core::InputError naming the file, the key and what is wrong, e.g.
 // "maps/a.yaml: key 'resolution': must be a positive number, got -1".
 core::OccupancyGrid load_ros_map(const std::filesystem::path& yaml_file);
 

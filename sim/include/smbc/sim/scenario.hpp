@@ -69,6 +69,15 @@ control::RobotConfig read_robot_config(core::MapReader& r, control::RobotConfig 
 // read, written back, so that the two stay one mapping.
 std::string robots_yaml(const Scenario& s);
 
+// What robots.yaml holds: the controller and, per robot, name, goal, robot config and look (the
+// start and noise of RobotSpec are the simulator's and stay at their defaults).
+struct RobotsFile {
+  control::ControllerParams controller;
+  std::vector<RobotSpec> robots;
+};
+// Reads robots.yaml as robots_yaml writes it; throws core::InputError with file, key and problem.
+RobotsFile load_robots_yaml(const std::filesystem::path& file);
+
 // Checks that depend on the whole scenario (starts free, goals inside the arena and free,
 // limits consistent). Errors name RobotSpec::start_from / goal_from. Throws core::InputError.
 void validate_scenario(const Scenario& s);
