@@ -37,12 +37,30 @@ find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 
+# Installable CMake package (find_package(smbc)): install rules, smbc_install_library().
+include(${PROJECT_SOURCE_DIR}/cmake/smbcInstall.cmake)
+
 add_subdirectory(core)
 add_subdirectory(control)
 add_subdirectory(calibration)
 add_subdirectory(vision)
 add_subdirectory(sim)
 add_subdirectory(apps)
+
+# The package: smbcTargets.cmake (smbc::core ... with the smbc:: namespace), smbcConfig.cmake (finds
+# the dependencies again) and smbcConfigVersion.cmake, under lib/cmake/smbc/.
+include(CMakePackageConfigHelpers)
+smbc_package_dependencies(SMBC_PACKAGE_OPENCV_COMPONENTS
+  TARGETS smbc_core smbc_control smbc_calibration smbc_vision smbc_sim smbc_apriltag)
+list(JOIN SMBC_PACKAGE_OPENCV_COMPONENTS " " SMBC_PACKAGE_OPENCV_COMPONENTS)
+install(EXPORT smbcTargets NAMESPACE smbc:: FILE smbcTargets.cmake
+        DESTINATION ${SMBC_INSTALL_CMAKEDIR} COMPONENT smbc_Development)
+configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/smbcConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/smbcConfig.cmake INSTALL_DESTINATION ${SMBC_INSTALL_CMAKEDIR})
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/smbcConfigVersion.cmake
+  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMajorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/smbcConfig.cmake ${PROJECT_BINARY_DIR}/smbcConfigVersion.cmake
+        DESTINATION ${SMBC_INSTALL_CMAKEDIR} COMPONENT smbc_Development)
 
 if(SMBC_BUILD_TESTS)
   enable_testing()
