@@ -14,7 +14,7 @@
 #include "smbc/calibration/floor_pose.hpp"
 #include "smbc/calibration/intrinsics.hpp"
 #include "smbc/calibration/tag_family.hpp"
-#include "smbc/vision/tag_detector.hpp"
+#include "smbc/calibration/tag_detector.hpp"
 
 namespace smbc::apps {
 
@@ -256,12 +256,12 @@ std::vector<calibration::FloorCorrespondence> from_floor_tags(const cv::Mat& img
   } catch (const std::runtime_error& e) {
     core::fail_input(e.what());
   }
-  vision::TagDetectorParams p;
+  calibration::TagDetectorParams p;
   p.family = tags.family;
   p.quad_decimate = 1.0;
-  std::vector<vision::TagDetection> dets;
+  std::vector<calibration::TagDetection> dets;
   try {
-    dets = vision::TagDetector(p).detect(img);
+    dets = calibration::TagDetector(p).detect(img);
   } catch (const std::invalid_argument& e) {
     core::fail_input(file + ": " + e.what());
   }

@@ -5,7 +5,7 @@
 
 #include "smbc/sim/renderer.hpp"
 #include "smbc/sim/scenario.hpp"
-#include "smbc/vision/tag_detector.hpp"
+#include "smbc/calibration/tag_detector.hpp"
 
 using namespace smbc;
 
@@ -36,10 +36,10 @@ void BM_DetectTags(benchmark::State& state) {
   const Setup s = setup(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
   const sim::Renderer renderer(s.camera, s.scenario.render);
   const cv::Mat frame = renderer.render(s.scenario.world, 0.0, s.robots, 0);
-  vision::TagDetectorParams p;
+  calibration::TagDetectorParams p;
   p.quad_decimate = 2.0;
   p.threads = 1;
-  const vision::TagDetector detector(p);
+  const calibration::TagDetector detector(p);
   std::size_t found = 0;
   for (auto _ : state) found = detector.detect(frame).size();
   state.counters["tags_found"] = static_cast<double>(found);

@@ -1,13 +1,13 @@
 # One test file per source file, under tests/MODULE/. Labels: the module's name. Each binary links
-# the module under test and only what its tests use (the renderer and the detector give the
-# calibration and vision tests their ground truth).
+# the module under test and only what its tests use (the renderer gives the calibration and
+# vision tests their ground truth).
 include(GoogleTest)
 set(SMBC_TEST_LINKS_core smbc::core)
 set(SMBC_TEST_LINKS_control smbc::control)
-set(SMBC_TEST_LINKS_calibration smbc::calibration smbc::vision smbc::sim opencv_imgcodecs opencv_imgproc opencv_calib3d)
+set(SMBC_TEST_LINKS_calibration smbc::calibration smbc::sim opencv_imgcodecs opencv_imgproc opencv_calib3d opencv_videoio)
 set(SMBC_TEST_LINKS_vision smbc::vision smbc::sim opencv_imgcodecs opencv_videoio)
-set(SMBC_TEST_LINKS_sim smbc::sim smbc::vision opencv_imgcodecs opencv_imgproc)
-set(SMBC_TEST_LINKS_apps smbc::sim smbc::vision nlohmann_json::nlohmann_json opencv_imgcodecs opencv_imgproc opencv_videoio)
+set(SMBC_TEST_LINKS_sim smbc::sim opencv_imgcodecs opencv_imgproc)
+set(SMBC_TEST_LINKS_apps smbc::sim nlohmann_json::nlohmann_json opencv_imgcodecs opencv_imgproc opencv_videoio)
 foreach(module core control calibration vision sim apps)
   file(GLOB SMBC_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*_test.cpp)
   if(NOT SMBC_TEST_SOURCES)

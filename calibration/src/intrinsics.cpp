@@ -6,9 +6,9 @@
 //        = (c, r) * square.
 //      ChArUco: cv::aruco::detectMarkers, cv::aruco::interpolateCornersCharuco (local homographies,
 //        then OpenCV's sub-pixel refinement); board points = the board's chessboardCorners.
-//      tag grid: libapriltag (full resolution, edge refinement); every tag of the grid gives its 4
-//        corners, moved by -0.5 px from libapriltag's pixel-corner convention to OpenCV's
-//        pixel-centre one. Tag i sits at row (i - first_id) / cols, column (i - first_id) % cols;
+//      tag grid: the project's TagDetector (libapriltag at full resolution, edge refinement,
+//        corners in OpenCV's pixel-centre convention); every tag of the grid gives its 4
+//        corners. Tag i sits at row (i - first_id) / cols, column (i - first_id) % cols;
 //        its black square's top-left corner at (col, row) * (size + spacing), x right, y down the
 //        board, z = 0. libapriltag's corner order is the tag's bottom-left, bottom-right, top-right,
 //        top-left.
@@ -18,8 +18,6 @@
 //      dropping it leaves at least min_views: drop it (the worst first, one at a time, since one
 //      bad view inflates its neighbours' errors) and calibrate again.
 #include "smbc/calibration/intrinsics.hpp"
-
-#include <apriltag.h>
 
 #include <algorithm>
 #include <array>
@@ -34,6 +32,7 @@
 #include <string_view>
 #include <utility>
 
+#include "smbc/calibration/tag_detector.hpp"
 #include "smbc/calibration/tag_family.hpp"
 
 namespace smbc::calibration {
@@ -171,38 +170,28 @@ bool detect_charuco(const cv::Mat& gray, const BoardSpec& board, BoardView& view
   return true;
 }
 
-bool detect_tag_grid(const cv::Mat& gray_in, const BoardSpec& board, BoardView& view) {
-  const cv::Mat gray = gray_in.isContinuous() ? gray_in : gray_in.clone();
-  AprilTagFamilyPtr family = open_apriltag_family(board.family);
-  apriltag_detector_t* detector = apriltag_detector_create();
-  apriltag_detector_add_family_bits(detector, family.get(), 1);
-  detector->quad_decimate = 1.0f;  // full resolution: corner accuracy matters more than speed here
-  detector->quad_sigma = 0.0f;
-  detector->nthreads = 1;
-  detector->refine_edges = true;
-  image_u8_t im{gray.cols, gray.rows, static_cast<int32_t>(gray.step[0]), gray.data};
-  zarray_t* dets = apriltag_detector_detect(detector, &im);
+bool detect_tag_grid(const cv::Mat& gray, const BoardSpec& board, BoardView& view) {
+  TagDetectorParams params;
+  params.family = board.family;
+  params.quad_decimate = 1.0;  // full resolution: corner accuracy matters more than speed here
+  const std::vector<TagDetection> dets = TagDetector(params).detect(gray);
 
   const int n_tags = board.cols * board.rows;
   std::vector<int> seen(static_cast<std::size_t>(n_tags), 0);
   std::vector<std::pair<int, std::array<cv::Point2f, 4>>> found;
-  for (int i = 0; i < zarray_size(dets); ++i) {
-    apriltag_detection_t* d = nullptr;
-    zarray_get(dets, i, &d);
-    const int index = d->id - board.first_id;
+  for (const TagDetection& d : dets) {
+    const int index = d.id - board.first_id;
     if (index < 0 || index >= n_tags) continue;
     ++seen[static_cast<std::size_t>(index)];
     std::array<cv::Point2f, 4> corners;
     bool inside = true;  // a tag cut by the image border has its outer corners extrapolated, not seen
-    for (int k = 0; k < 4; ++k) {
-      corners[static_cast<std::size_t>(k)] = {static_cast<float>(d->p[k][0] - 0.5), static_cast<float>(d->p[k][1] - 0.5)};
-      const cv::Point2f& c = corners[static_cast<std::size_t>(k)];
+    for (std::size_t k = 0; k < 4; ++k) {
+      corners[k] = {static_cast<float>(d.corners[k].x()), static_cast<float>(d.corners[k].y())};
+      const cv::Point2f& c = corners[k];
       inside &= c.x >= 1.0f && c.y >= 1.0f && c.x <= gray.cols - 2.0f && c.y <= gray.rows - 2.0f;
     }
     if (inside) found.emplace_back(index, corners);
   }
-  apriltag_detections_destroy(dets);
-  apriltag_detector_destroy(detector);
 
   std::sort(found.begin(), found.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   const float s = static_cast<float>(board.square);

@@ -4,6 +4,7 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "smbc/core/angle.hpp"
 #include "smbc/control/arbitration.hpp"
@@ -93,14 +94,40 @@ ControllerParams effective(ControllerParams p) {
 
 Controller::Controller(const ControllerParams& params, const RobotConfig& robot)
     : params_(effective(params)), robot_(robot), motion_(params_.motion, robot) {
+  // The stack, highest priority first: one line per layer.
   if (params_.kind == ControllerKind::PotentialField) {
-    layers_.push_back(std::make_unique<PotentialField>(params_.dtg.k_att));
+    add_layer(std::make_unique<PotentialField>(params_.dtg.k_att));
   } else {
-    layers_.push_back(std::make_unique<ObstacleAvoidance>(params_.oa));
-    layers_.push_back(std::make_unique<DriveToGoal>(params_.dtg));
+    add_layer(std::make_unique<ObstacleAvoidance>(params_.oa));
+    add_layer(std::make_unique<DriveToGoal>(params_.dtg));
   }
   outputs_.resize(layers_.size());
   weights_.resize(layers_.size());
+}
+
+void Controller::add_layer(std::unique_ptr<Behaviour> layer) {
+  if (layers_.size() == kMaxLayers)
+    throw std::length_error("control::Controller: more than " + std::to_string(kMaxLayers) + " behaviour layers");
+  // The legacy columns of the trace name the paper's two layers: found once here, not per tick.
+  if (layer->name() == "oa") oa_layer_ = layers_.size();
+  if (layer->name() == "dtg") dtg_layer_ = layers_.size();
+  layers_.push_back(std::move(layer));
+}
+
+void Controller::record_layers(ControlTrace& trace, bool ran) const {
+  trace.layer_count = layers_.size();
+  for (std::size_t i = 0; i < layers_.size(); ++i) {
+    trace.layer_entries[i] = ran ? LayerTrace{layers_[i]->name(), outputs_[i].claim, weights_[i], outputs_[i].dphi}
+                                 : LayerTrace{layers_[i]->name(), 0.0, 0.0, 0.0};
+  }
+  if (oa_layer_ != kNoLayer) {
+    trace.dphi_oa = trace.layer_entries[oa_layer_].dphi;
+    trace.a = trace.layer_entries[oa_layer_].weight;
+  }
+  if (dtg_layer_ != kNoLayer) {
+    trace.dphi_dtg = trace.layer_entries[dtg_layer_].dphi;
+    trace.b = trace.layer_entries[dtg_layer_].weight;
+  }
 }
 
 void Controller::reset() {
@@ -115,6 +142,7 @@ ControlOutput Controller::step(const ControlInput& in) {
   if (!in.pose_valid) {
     // Never guess: a lost robot stops, and starts afresh when it is seen again.
     reset();
+    record_layers(out.trace, false);
     return out;
   }
   if (!t_start_) t_start_ = in.t;
@@ -133,21 +161,14 @@ ControlOutput Controller::step(const ControlInput& in) {
   out.trace.phi_ref = in.pose.yaw;
   if (reached_) {
     motion_.reset();
+    record_layers(out.trace, false);
     return out;
   }
 
   for (std::size_t i = 0; i < layers_.size(); ++i) outputs_[i] = layers_[i]->step(per);
   arbitration_weights(outputs_, weights_);
   out.trace.phi_ref = arbitrate(in.pose.yaw, outputs_, weights_);  // eq. 23
-  for (std::size_t i = 0; i < layers_.size(); ++i) {
-    if (layers_[i]->name() == "oa") {
-      out.trace.dphi_oa = outputs_[i].dphi;
-      out.trace.a = weights_[i];
-    } else if (layers_[i]->name() == "dtg") {
-      out.trace.dphi_dtg = outputs_[i].dphi;
-      out.trace.b = weights_[i];
-    }
-  }
+  record_layers(out.trace, true);
 
   double v_ref = velocity_reference(params_.velocity, in.t - *t_start_, goal_distance);  // eq. 24
   if (params_.velocity.obstacle_min_scale < 1.0) {

@@ -39,7 +39,7 @@
 #include "smbc/calibration/tag_family.hpp"
 #include "smbc/sim/renderer.hpp"
 #include "smbc/sim/scenario.hpp"
-#include "smbc/vision/tag_detector.hpp"
+#include "smbc/calibration/tag_detector.hpp"
 
 namespace {
 
@@ -253,9 +253,9 @@ TEST(SynthCommand, DetectorFindsTheTagAtTheGroundTruthCorners) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const Csv gt = read_csv(o / "groundtruth.csv");
   ASSERT_EQ(gt.rows.size(), 31u);
-  smbc::vision::TagDetectorParams p;
+  smbc::calibration::TagDetectorParams p;
   p.quad_decimate = 1.0;
-  const smbc::vision::TagDetector detector(p);
+  const smbc::calibration::TagDetector detector(p);
   int found = 0;
   for (const int k : {0, 10, 20, 30}) {
     const cv::Mat img = cv::imread((o / "frames" / frame_name(k)).string(), cv::IMREAD_COLOR);
@@ -300,9 +300,9 @@ TEST(SynthCommand, DetectorAgreesWithGroundTruthUpClose) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const Csv gt = read_csv(o / "groundtruth.csv");
   ASSERT_EQ(gt.rows.size(), 11u);  // frames 0..10 at 10 fps
-  smbc::vision::TagDetectorParams p;
+  smbc::calibration::TagDetectorParams p;
   p.quad_decimate = 1.0;
-  const smbc::vision::TagDetector detector(p);
+  const smbc::calibration::TagDetector detector(p);
   for (const auto& row : gt.rows) {
     const int k = static_cast<int>(row[FRAME]);
     EXPECT_EQ(row[TAG_ID], 17.0);
@@ -586,7 +586,7 @@ TEST(TagsCommand, WritesOnePrintablePngPerId) {
       if ((img.at<std::uint8_t>(y, x) > 128) != (t.at(row, col) != 0)) ++wrong;
     }
   EXPECT_EQ(wrong, 0);
-  const smbc::vision::TagDetector det{smbc::vision::TagDetectorParams{}};
+  const smbc::calibration::TagDetector det{smbc::calibration::TagDetectorParams{}};
   const auto found = det.detect(img);
   ASSERT_EQ(found.size(), 1u);
   EXPECT_EQ(found[0].id, 5);

@@ -12,7 +12,7 @@
 
 #include "smbc/calibration/tag_family.hpp"
 #include "smbc/sim/renderer.hpp"
-#include "smbc/vision/tag_detector.hpp"
+#include "smbc/calibration/tag_detector.hpp"
 
 using namespace smbc;
 namespace fs = std::filesystem;
@@ -28,7 +28,7 @@ calibration::FloorTags field() {
 }
 
 std::vector<calibration::FloorCorrespondence> correspondences(const calibration::FloorTags& f,
-                                                              const std::vector<vision::TagDetection>& dets) {
+                                                              const std::vector<calibration::TagDetection>& dets) {
   std::vector<calibration::FloorCorrespondence> out;
   for (const auto& d : dets)
     for (const auto& t : f.tags)
@@ -67,9 +67,9 @@ TEST(FloorPose, RenderedFloorTagsGiveTheCameraWithinThreeMillimetres) {
     world.floor_tags = field();
     const sim::Renderer renderer(truth, {});
     const cv::Mat frame = renderer.render(world, 0.0, {}, 0);
-    vision::TagDetectorParams dp;
+    calibration::TagDetectorParams dp;
     dp.quad_decimate = 1.0;
-    const auto dets = vision::TagDetector(dp).detect(frame);
+    const auto dets = calibration::TagDetector(dp).detect(frame);
     ASSERT_EQ(dets.size(), world.floor_tags.tags.size()) << "tilt " << tilt;
     const auto fit = calibration::solve_floor_pose(truth.intrinsics(), correspondences(world.floor_tags, dets));
     const calibration::CameraModel solved(truth.intrinsics(), fit.camera_from_world);

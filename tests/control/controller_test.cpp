@@ -2,13 +2,33 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <cstdlib>
+#include <new>
 #include <random>
+#include <string>
+#include <type_traits>
 #include <vector>
 
 #include "smbc/control/plant.hpp"
 
 using namespace smbc::control;
+
+// Every allocation of this test program is counted (see StepDoesNotAllocate); nothing else changes.
+// (The array and nothrow forms call these.) noinline: inlined into a caller, GCC 12 pairs the free
+// with the caller's `new` and warns -Wmismatched-new-delete, a false positive.
+namespace {
+std::atomic<long> g_allocations{0};
+}  // namespace
+[[gnu::noinline]] void* operator new(std::size_t n) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
+  throw std::bad_alloc();
+}
+[[gnu::noinline]] void operator delete(void* p) noexcept { std::free(p); }
+[[gnu::noinline]] void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 TEST(Controller, LostPoseGivesZeroCommand) {
   Controller c({}, {});
@@ -110,4 +130,139 @@ TEST(Controller, GoalMaskIgnoresObstaclesBeyondTheGoal) {
   const std::vector<RangeReading> near{{0.0, 0.3, true}};
   ControlInput in2{0.0, 0.02, {0.0, 0.0, 0.0}, true, {0.6, 0.0}, near};
   EXPECT_GT(Controller(smc, {}).step(in2).trace.a, 0.9);
+}
+
+namespace {
+
+// Checks the per-layer trace of one tick against the legacy columns and the arbitration.
+void expect_consistent(const ControlOutput& out, ControllerKind kind, double yaw) {
+  const ControlTrace& t = out.trace;
+  const auto layers = t.layers();
+  if (kind == ControllerKind::PotentialField) {
+    ASSERT_EQ(layers.size(), 1u);
+    EXPECT_EQ(layers[0].name, "potential-field");
+    // No "oa" or "dtg" layer: the legacy columns stay 0, as before the per-layer trace.
+    EXPECT_EQ(t.a, 0.0);
+    EXPECT_EQ(t.b, 0.0);
+    EXPECT_EQ(t.dphi_oa, 0.0);
+    EXPECT_EQ(t.dphi_dtg, 0.0);
+  } else {
+    ASSERT_EQ(layers.size(), 2u);
+    EXPECT_EQ(layers[0].name, "oa");  // priority order: OA over DTG
+    EXPECT_EQ(layers[1].name, "dtg");
+    EXPECT_EQ(t.a, layers[0].weight);
+    EXPECT_EQ(t.dphi_oa, layers[0].dphi);
+    EXPECT_EQ(t.b, layers[1].weight);
+    EXPECT_EQ(t.dphi_dtg, layers[1].dphi);
+  }
+  double sum = 0.0, phi_ref = yaw, used = 0.0;
+  for (const LayerTrace& l : layers) {
+    // w_i = claim_i * (1 - sum of the weights above), arbitration.hpp.
+    EXPECT_DOUBLE_EQ(l.weight, std::clamp(l.claim, 0.0, 1.0) * (1.0 - used));
+    used += l.weight;
+    sum += l.weight;
+    phi_ref += l.weight * l.weight * l.dphi;  // eq. 23
+  }
+  if (t.goal_reached) {
+    for (const LayerTrace& l : layers) {
+      EXPECT_EQ(l.weight, 0.0);
+      EXPECT_EQ(l.claim, 0.0);
+      EXPECT_EQ(l.dphi, 0.0);
+    }
+  } else {
+    // The lowest layer claims 1 (DTG, the potential field), so the weights share out all of it.
+    EXPECT_NEAR(sum, 1.0, 1e-15);
+    EXPECT_NEAR(std::remainder(phi_ref - t.phi_ref, 2 * M_PI), 0.0, 1e-12);
+  }
+}
+
+}  // namespace
+
+TEST(Controller, TraceListsTheLayersInPriorityOrder) {
+  // One obstacle at bearing 0.5 rad, 0.5 m (beyond d_safe = 0.4: proximity p = 0), goal 3 m ahead.
+  // F_obs points away from it, at 0.5 - pi; heading 0: theta_BA = pi - 0.5, so
+  // A = -cos(pi - 0.5) = cos(0.5) = 0.8776 (eq. 22), B = 1 - A = 0.1224.
+  const std::vector<RangeReading> one{{0.5, 0.5, true}};
+  const ControlInput in{0.0, 0.02, {0.0, 0.0, 0.0}, true, {3.0, 0.0}, one};
+  Controller c({}, {});
+  const ControlOutput out = c.step(in);
+  ASSERT_EQ(out.trace.layers().size(), 2u);
+  EXPECT_NEAR(out.trace.layers()[0].claim, std::cos(0.5), 1e-12);
+  EXPECT_NEAR(out.trace.layers()[0].weight, std::cos(0.5), 1e-12);
+  EXPECT_DOUBLE_EQ(out.trace.layers()[1].claim, 1.0);
+  EXPECT_NEAR(out.trace.layers()[1].weight, 1.0 - std::cos(0.5), 1e-12);
+  EXPECT_NE(out.trace.layers()[0].dphi, 0.0);
+  expect_consistent(out, ControllerKind::Smc, 0.0);
+
+  // Closed loop past a disc of radius 0.3 m, every tick, for every controller; then the goal.
+  for (ControllerKind kind : {ControllerKind::Smc, ControllerKind::PaperLiteral, ControllerKind::PotentialField}) {
+    ControllerParams p;
+    p.kind = kind;
+    const RobotConfig robot;
+    Controller ctl(p, robot);
+    Pose2 q{0, 0, 0.1};
+    const Vec2 goal{2.0, 0.0}, disc{1.0, 0.05};
+    bool reached = false, avoided = false;
+    for (int k = 0; k < 3000 && !reached; ++k) {
+      std::vector<RangeReading> rays(16);
+      for (int i = 0; i < 16; ++i) {
+        const double bearing = i * M_PI / 8, a = q.yaw + bearing;
+        const Vec2 d(std::cos(a), std::sin(a)), o = disc - q.position();
+        const double along = o.dot(d), h2 = o.squaredNorm() - along * along;
+        const double range = h2 < 0.09 && along > 0 ? along - std::sqrt(0.09 - h2) : 0.0;
+        rays[i] = {bearing, range, range > 0.0 && range < 0.8};
+      }
+      const ControlOutput o = ctl.step({k * 0.02, 0.02, q, true, goal, rays});
+      SCOPED_TRACE(std::string(to_string(kind)) + " k=" + std::to_string(k));
+      expect_consistent(o, kind, q.yaw);
+      if (::testing::Test::HasFailure()) return;
+      avoided |= kind != ControllerKind::PotentialField && o.trace.a > 0.1;
+      reached = o.trace.goal_reached;
+      q = integrate_pose(q, body_velocity(o.wheels, robot.axle_length), 0.02);
+    }
+    EXPECT_TRUE(reached) << to_string(kind);
+    if (kind != ControllerKind::PotentialField) {
+      EXPECT_TRUE(avoided) << to_string(kind);
+    }
+    // At the goal the layers are still listed, with nothing claimed.
+    const ControlOutput at_goal = ctl.step({60.0, 0.02, q, true, goal, {}});
+    ASSERT_TRUE(at_goal.trace.goal_reached);
+    expect_consistent(at_goal, kind, q.yaw);
+  }
+}
+
+TEST(Controller, TraceOfALostPoseListsTheLayersWithZeros) {
+  Controller c({}, {});
+  const ControlOutput out = c.step({0.0, 0.02, {0.0, 0.0, 0.0}, false, {3.0, 0.0}, {}});
+  ASSERT_EQ(out.trace.layers().size(), 2u);
+  EXPECT_EQ(out.trace.layers()[0].name, "oa");
+  EXPECT_EQ(out.trace.layers()[1].name, "dtg");
+  for (const LayerTrace& l : out.trace.layers()) EXPECT_EQ(l.weight, 0.0);
+  EXPECT_EQ(out.trace.b, 0.0);
+}
+
+// step runs at about 0.5 us: it must not allocate, nor must copying its result.
+static_assert(std::is_trivially_copyable_v<ControlOutput>);
+
+TEST(Controller, StepDoesNotAllocate) {
+  for (ControllerKind kind : {ControllerKind::Smc, ControllerKind::PaperLiteral, ControllerKind::PotentialField}) {
+    ControllerParams p;
+    p.kind = kind;
+    Controller c(p, {});
+    std::vector<RangeReading> rays(16);
+    for (int i = 0; i < 16; ++i) rays[i] = {i * M_PI / 8, 0.2 + 0.03 * i, i % 3 != 0};
+    ControlInput in{0.0, 0.02, {0.0, 0.0, 0.3}, true, {5.0, 1.0}, rays};
+    std::vector<ControlOutput> kept;
+    kept.reserve(400);
+    const long before = g_allocations.load();
+    for (int k = 0; k < 400; ++k) {
+      in.t = k * 0.02;
+      in.pose.yaw = std::fmod(0.3 + 0.01 * k, 3.0);
+      in.pose_valid = k % 100 != 50;                          // a lost pose now and then
+      in.goal = k % 100 == 99 ? in.pose.position() : Vec2{5.0, 1.0};  // and an arrival
+      kept.push_back(c.step(in));
+    }
+    EXPECT_EQ(g_allocations.load() - before, 0) << to_string(kind);
+    EXPECT_EQ(kept.back().trace.layers().size(), kind == ControllerKind::PotentialField ? 1u : 2u);
+  }
 }

@@ -2,9 +2,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <random>
 
+#include "smbc/control/controller.hpp"
+#include "smbc/control/plant.hpp"
 #include "smbc/core/angle.hpp"
 
 using namespace smbc::control;
@@ -75,4 +79,71 @@ TEST(DriveToGoal, RepeatedStepsTurnTowardTheGoal) {
     last = err;
   }
   EXPECT_LT(last, 0.1 * 2.82);
+}
+
+// The goal exactly behind (at yaw + pi). Goal (-2, 0) from the origin heading 0: F_atr = 1 * 2 * (-2, 0)
+// = (-4, 0), theta_atr = pi, theta' = wrap(0 - pi) = pi (wrap_angle's range is (-pi, pi]).
+// G_r = 4 cos(pi) = -4, G_phi = 4 sin(pi) = 4.9e-16 (sin of the double nearest pi), so
+// e_r = 4 - (-4) = 8 and e_phi = -4.9e-16. First step, zero history: u = (1 + dt D) e / dt for both,
+// theta_DTG = atan(-u_r/u_phi) = atan(8 / 4.9e-16) = atan(1.6e16) = pi/2 (to the last bit), and
+// Delta_phi = wrap_half(pi/2 - pi) = wrap_half(-pi/2) = +pi/2: the "half of the heading error"
+// of SPEC-control.md, -theta'/2 = -pi/2, which is +pi/2 in wrap_half's (-pi/2, pi/2]. Finite, no NaN.
+TEST(DriveToGoal, GoalExactlyBehindAsksForAQuarterTurn) {
+  for (double D : {0.0, 2.0}) {
+    DriveToGoal dtg({1.0, D, D});
+    const Perception p = at(0, 0, 0.0, {-2.0, 0.0});
+    const GoalErrors g = goal_errors(p.pose, p.goal, 1.0);
+    EXPECT_EQ(g.theta, M_PI);
+    EXPECT_DOUBLE_EQ(g.e_r, 8.0);
+    EXPECT_NEAR(g.e_phi, 0.0, 1e-15);
+    const BehaviourOutput out = dtg.step(p);
+    EXPECT_EQ(out.dphi, std::numbers::pi / 2.0) << "D=" << D;
+  }
+  // Any heading and position: theta' rounds to pi or to -pi + 4e-16, and Delta_phi to within a few
+  // ulps of pi/2 in magnitude, never beyond it (wrap_half), never NaN.
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-3.0, 3.0), yaw(-M_PI, M_PI), dist(0.1, 4.0);
+  for (int i = 0; i < 500; ++i) {
+    DriveToGoal dtg({1.0, 0.0, 0.0});
+    const double h = yaw(rng), d = dist(rng);
+    Perception p = at(u(rng), u(rng), h, {0.0, 0.0});
+    p.goal = p.pose.position() + d * Vec2(std::cos(h + M_PI), std::sin(h + M_PI));
+    const double dphi = dtg.step(p).dphi;
+    ASSERT_TRUE(std::isfinite(dphi));
+    EXPECT_LE(std::abs(dphi), M_PI / 2.0);
+    EXPECT_NEAR(std::abs(dphi), M_PI / 2.0, 1e-9) << "i=" << i;
+  }
+}
+
+TEST(DriveToGoal, GoalExactlyBehindTurnsAroundAndArrives) {
+  // The whole controller (no obstacles: A = 0, B = 1) on the ideal plant (plant.hpp). First tick:
+  // phi_ref = 0 + B^2 * pi/2 = pi/2 (eq. 23), a left turn. Measured: heading about pi - 0.3 after
+  // 1 s, y at most 0.1 m, arrival after about 7 s, heading about -pi + 0.08.
+  const RobotConfig robot;
+  Controller c({}, robot);
+  const Vec2 goal{-2.0, 0.0};
+  Pose2 q{0.0, 0.0, 0.0};
+  bool reached = false;
+  double max_abs_y = 0.0, t = 0.0, yaw_at_1s = 0.0;
+  for (int k = 0; k < 1000 && !reached; ++k) {
+    t = k * 0.02;
+    const ControlOutput out = c.step({t, 0.02, q, true, goal, {}});
+    ASSERT_TRUE(std::isfinite(out.trace.phi_ref) && std::isfinite(out.wheels.right) &&
+                std::isfinite(out.wheels.left))
+        << "t=" << t;
+    if (k == 0) {
+      EXPECT_EQ(out.trace.dphi_dtg, std::numbers::pi / 2.0);
+      EXPECT_EQ(out.trace.b, 1.0);
+      EXPECT_EQ(out.trace.phi_ref, std::numbers::pi / 2.0);
+    }
+    reached = out.trace.goal_reached;
+    q = integrate_pose(q, body_velocity(out.wheels, robot.axle_length), 0.02);
+    if (k == 49) yaw_at_1s = q.yaw;
+    max_abs_y = std::max(max_abs_y, std::abs(q.y));
+  }
+  ASSERT_TRUE(reached);
+  EXPECT_LT(t, 10.0);           // 2 m at 0.3 m/s is 6.7 s, plus the turn
+  EXPECT_GT(yaw_at_1s, 2.0);    // turned counter-clockwise, most of the way round
+  EXPECT_LT(max_abs_y, 0.2);    // turned on the spot, not a wide loop
+  EXPECT_LT(std::abs(core::wrap_angle(q.yaw - M_PI)), 0.3);  // facing -x, the goal's way
 }

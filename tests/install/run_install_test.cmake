@@ -41,7 +41,7 @@ foreach(component smbc_Development smbc_Runtime)
       --component ${component} ${config_args})
 endforeach()
 foreach(path ${INSTALL_INCLUDEDIR}/smbc/core/angle.hpp ${INSTALL_INCLUDEDIR}/smbc/control/controller.hpp
-             ${INSTALL_INCLUDEDIR}/smbc/calibration/intrinsics.hpp ${INSTALL_INCLUDEDIR}/smbc/vision/tag_detector.hpp
+             ${INSTALL_INCLUDEDIR}/smbc/calibration/intrinsics.hpp ${INSTALL_INCLUDEDIR}/smbc/calibration/tag_detector.hpp
              ${INSTALL_INCLUDEDIR}/smbc/sim/simulation.hpp
              ${INSTALL_CMAKEDIR}/smbcConfig.cmake ${INSTALL_CMAKEDIR}/smbcConfigVersion.cmake
              ${INSTALL_CMAKEDIR}/smbcTargets.cmake ${INSTALL_BINDIR}/smbc)

@@ -29,7 +29,7 @@
 #include <vector>
 
 #include "smbc/calibration/tag_family.hpp"
-#include "smbc/vision/tag_detector.hpp"
+#include "smbc/calibration/tag_detector.hpp"
 
 namespace smbc::sim {
 namespace {
@@ -410,9 +410,9 @@ TEST(TagCorners, DetectorFindsTheCornersInTheSameOrder) {
     robots.push_back(rs);
   }
   const cv::Mat img = r.render(w, 0.0, robots, 0);
-  vision::TagDetectorParams dp;
+  calibration::TagDetectorParams dp;
   dp.quad_decimate = 1.0;
-  const vision::TagDetector det(dp);
+  const calibration::TagDetector det(dp);
   const auto found = det.detect(img);
   ASSERT_EQ(found.size(), robots.size());
   for (const RobotState& rs : robots) {

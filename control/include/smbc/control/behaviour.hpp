@@ -1,7 +1,8 @@
 // The interface every behaviour layer implements (paper Fig. 2, section III).
 // A behaviour turns perception into "a desired change of the current orientation" and says
 // how strongly it claims the robot; the arbitration (arbitration.hpp) fuses the claims.
-// Adding a layer is a new class implementing this interface, added to the controller's stack.
+// Adding a layer is a new class implementing this interface plus one add_layer line in the
+// Controller's constructor; the trace lists every layer by name (ControlTrace::layers()).
 #pragma once
 
 #include <cmath>
@@ -28,6 +29,8 @@ inline double heading_from_force_rates(double u_r, double u_phi, double fallback
 class Behaviour {
  public:
   virtual ~Behaviour() = default;
+  // A short, stable name for logs ("oa", "dtg"). Must view static storage (a string literal):
+  // traces keep the view and may outlive the layer.
   virtual std::string_view name() const = 0;
   virtual BehaviourOutput step(const Perception& in) = 0;
   virtual void reset() = 0;

@@ -7,6 +7,8 @@
 // A robot whose pose is not valid gets a zero command and the controller starts afresh.
 #pragma once
 
+#include <array>
+#include <cstddef>
 #include <memory>
 #include <optional>
 #include <span>
@@ -59,17 +61,37 @@ struct ControlInput {
   std::span<const RangeReading> ranges;
 };
 
+// What one behaviour layer did in one tick.
+struct LayerTrace {
+  std::string_view name;  // Behaviour::name() (static storage: outlives the controller)
+  double claim = 0.0;     // [0, 1], BehaviourOutput::claim
+  double weight = 0.0;    // w_i of the arbitration (eq. 22 generalised, arbitration.hpp)
+  double dphi = 0.0;      // rad, BehaviourOutput::dphi
+};
+
+// Most layers a controller stacks. Fixed so that the trace is a plain value: a tick, and every
+// copy of its trace (the simulator keeps one per record), allocates nothing.
+inline constexpr std::size_t kMaxLayers = 8;
+
 // Every intermediate quantity of one tick, for logs and overlays.
 struct ControlTrace {
   double v_ref = 0.0;     // m/s
   double phi_ref = 0.0;   // rad
-  double dphi_oa = 0.0;   // rad
-  double dphi_dtg = 0.0;  // rad
+  // The paper's two layers, copied from `layers()` by the controller for the log columns; 0 when
+  // the stack has no such layer (the potential-field baseline) or no layer ran.
+  double dphi_oa = 0.0;   // rad, dphi of the "oa" layer
+  double dphi_dtg = 0.0;  // rad, dphi of the "dtg" layer
   double a = 0.0;         // weight of OA (eq. 22)
   double b = 0.0;         // weight of DTG
   double f_obs = 0.0;     // |F_obs|
   double min_range = 0.0; // m, +inf when nothing is sensed
   bool goal_reached = false;
+  // One entry per layer, in priority order (the first claims first). Every layer is listed on
+  // every tick; when none ran (goal reached, pose lost) its claim, weight and dphi are 0.
+  std::array<LayerTrace, kMaxLayers> layer_entries{};
+  std::size_t layer_count = 0;
+
+  std::span<const LayerTrace> layers() const { return {layer_entries.data(), layer_count}; }
 };
 
 struct ControlOutput {
@@ -86,11 +108,21 @@ class Controller {
   const ControllerParams& params() const { return params_; }
 
  private:
+  static constexpr std::size_t kNoLayer = kMaxLayers;
+
+  // Appends a layer below those already stacked (lower priority). The constructor's only way in.
+  void add_layer(std::unique_ptr<Behaviour> layer);
+  // Fills trace.layer_entries from this tick's outputs_ and weights_ (ran) or with zeros, and the
+  // legacy columns dphi_oa, a, dphi_dtg, b from those entries.
+  void record_layers(ControlTrace& trace, bool ran) const;
+
   ControllerParams params_;
   RobotConfig robot_;
-  std::vector<std::unique_ptr<Behaviour>> layers_;
-  std::vector<BehaviourOutput> outputs_;
-  std::vector<double> weights_;
+  std::vector<std::unique_ptr<Behaviour>> layers_;  // priority order
+  std::vector<BehaviourOutput> outputs_;            // per layer, reused every tick
+  std::vector<double> weights_;                     // per layer, reused every tick
+  std::size_t oa_layer_ = kNoLayer;   // index of the "oa" layer, for the legacy columns
+  std::size_t dtg_layer_ = kNoLayer;  // index of the "dtg" layer
   MotionController motion_;
   std::optional<double> t_start_;
   bool reached_ = false;

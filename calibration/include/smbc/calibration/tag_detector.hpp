@@ -1,4 +1,5 @@
-// AprilTag detection with libapriltag, corners in the project's pixel convention.
+// The project's one AprilTag detector (libapriltag), for tag-grid boards, floor tags and vision
+// alike, corners in the project's pixel convention.
 // libapriltag puts (0, 0) at the top-left corner of the top-left pixel; OpenCV and this project
 // at its centre, so every corner is moved by -0.5 px here, once. Corner order is libapriltag's:
 // counter-clockwise around the tag as seen in the image... starting at the tag's bottom-left
@@ -12,7 +13,7 @@
 #include <string>
 #include <vector>
 
-namespace smbc::vision {
+namespace smbc::calibration {
 
 struct TagDetectorParams {
   std::string family = "tag36h11";
@@ -35,7 +36,7 @@ struct TagDetection {
 
 class TagDetector {
  public:
-  explicit TagDetector(const TagDetectorParams& params = {});  // throws std::invalid_argument
+  explicit TagDetector(const TagDetectorParams& params = {});  // throws core::InputError
   ~TagDetector();
   TagDetector(const TagDetector&) = delete;
   TagDetector& operator=(const TagDetector&) = delete;
@@ -48,4 +49,4 @@ class TagDetector {
   std::unique_ptr<Impl> impl_;
 };
 
-}  // namespace smbc::vision
+}  // namespace smbc::calibration

@@ -1,4 +1,4 @@
-#include "smbc/vision/tag_detector.hpp"
+#include "smbc/calibration/tag_detector.hpp"
 
 #include <apriltag.h>
 #include <algorithm>
@@ -6,25 +6,26 @@
 #include <stdexcept>
 
 #include "smbc/calibration/tag_family.hpp"
+#include "smbc/core/input_error.hpp"
 
-namespace smbc::vision {
+namespace smbc::calibration {
 
 struct TagDetector::Impl {
   TagDetectorParams params;
-  calibration::AprilTagFamilyPtr family{nullptr, nullptr};
+  AprilTagFamilyPtr family{nullptr, nullptr};
   apriltag_detector_t* detector = nullptr;
 };
 
 TagDetector::TagDetector(const TagDetectorParams& p) : impl_(std::make_unique<Impl>()) {
   impl_->params = p;
   try {
-    impl_->family = calibration::open_apriltag_family(p.family);
+    impl_->family = open_apriltag_family(p.family);
   } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(std::string("detector.family: ") + e.what());
+    throw core::InputError::quantity("detector.family", e.what());
   }
-  if (!(p.quad_decimate >= 1.0)) throw std::invalid_argument("detector.quad_decimate: must be at least 1");
-  if (p.threads < 1) throw std::invalid_argument("detector.threads: must be at least 1");
-  if (p.max_hamming < 0 || p.max_hamming > 2) throw std::invalid_argument("detector.max_hamming: must be 0, 1 or 2");
+  if (!(p.quad_decimate >= 1.0)) throw core::InputError::quantity("detector.quad_decimate", "must be at least 1");
+  if (p.threads < 1) throw core::InputError::quantity("detector.threads", "must be at least 1");
+  if (p.max_hamming < 0 || p.max_hamming > 2) throw core::InputError::quantity("detector.max_hamming", "must be 0, 1 or 2");
   impl_->detector = apriltag_detector_create();
   apriltag_detector_add_family_bits(impl_->detector, impl_->family.get(), p.max_hamming);
   impl_->detector->quad_decimate = static_cast<float>(p.quad_decimate);
@@ -67,4 +68,4 @@ std::vector<TagDetection> TagDetector::detect(const cv::Mat& image) const {
   return out;
 }
 
-}  // namespace smbc::vision
+}  // namespace smbc::calibration

@@ -1,6 +1,6 @@
 // libapriltag on frames from the renderer: this checks renderer, camera model and detector
 // together (ids, corner order, pixel convention), and the detector on real photographs.
-#include "smbc/vision/tag_detector.hpp"
+#include "smbc/calibration/tag_detector.hpp"
 
 #include <gtest/gtest.h>
 
@@ -66,9 +66,9 @@ TEST_P(RenderedTags, EveryTagFoundWithItsCornersWithinAThirdOfAPixel) {
   const auto robots = robots_on(rig.target);
   const cv::Mat frame = renderer.render(world, 0.0, robots, 0);
 
-  vision::TagDetectorParams dp;
+  calibration::TagDetectorParams dp;
   dp.quad_decimate = 1.0;
-  const vision::TagDetector detector(dp);
+  const calibration::TagDetector detector(dp);
   const auto dets = detector.detect(frame);
   ASSERT_EQ(dets.size(), robots.size()) << c.name;
   std::vector<double> errors;
@@ -92,9 +92,9 @@ INSTANTIATE_TEST_SUITE_P(
     [](const ::testing::TestParamInfo<Case>& info) { return std::string(info.param.name); });
 
 TEST(TagDetector, UnknownFamilyIsAnError) {
-  vision::TagDetectorParams p;
+  calibration::TagDetectorParams p;
   p.family = "tag99h99";
-  EXPECT_THROW(vision::TagDetector{p}, std::invalid_argument);
+  EXPECT_THROW(calibration::TagDetector{p}, std::invalid_argument);
 }
 
 // The upstream photographs (../shared/data/apriltag/upstream): every reference tag found, corners
@@ -103,11 +103,11 @@ TEST(TagDetector, UnknownFamilyIsAnError) {
 TEST(TagDetector, UpstreamPhotographs) {
   const std::filesystem::path dir = std::filesystem::path(SMBC_SOURCE_DIR) / "../shared/data/apriltag/upstream";
   if (!std::filesystem::exists(dir)) GTEST_SKIP() << "shared data not found at " << dir << "; skipping";
-  vision::TagDetectorParams p;
+  calibration::TagDetectorParams p;
   p.quad_decimate = 1.0;
   p.refine_edges = false;
   p.max_hamming = 2;
-  const vision::TagDetector detector(p);
+  const calibration::TagDetector detector(p);
   int checked = 0;
   for (const auto& e : std::filesystem::directory_iterator(dir)) {
     if (e.path().extension() != ".jpg") continue;
@@ -124,7 +124,7 @@ TEST(TagDetector, UpstreamPhotographs) {
       ASSERT_EQ(v.size(), 8u) << line;
       // The matching detection: the one whose first corner is nearest.
       double best = 1e9;
-      const vision::TagDetection* match = nullptr;
+      const calibration::TagDetection* match = nullptr;
       for (const auto& d : dets) {
         const double dist = (d.corners[0] + Vector2d(0.5, 0.5) - Vector2d(v[0], v[1])).norm();
         if (dist < best) best = dist, match = &d;
@@ -148,9 +148,9 @@ TEST(TagDetector, DoorsSampleVideoAgreesWithGroundTruth) {
   std::ifstream gt(dir / "groundtruth.csv");
   std::string line;
   std::getline(gt, line);
-  vision::TagDetectorParams p;
+  calibration::TagDetectorParams p;
   p.quad_decimate = 1.0;
-  const vision::TagDetector detector(p);
+  const calibration::TagDetector detector(p);
   std::vector<double> errors;
   int frames = 0, checked = 0;
   cv::Mat frame;
