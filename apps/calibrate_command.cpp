@@ -2,8 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <iomanip>
 #include <iostream>
+#include <nlohmann/json.hpp>
+#include <optional>
 #include <opencv2/highgui.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -11,10 +14,12 @@
 
 #include "smbc/core/input_error.hpp"
 #include "smbc/core/atomic_file.hpp"
+#include "smbc/core/progress.hpp"
 #include "smbc/calibration/floor_pose.hpp"
 #include "smbc/calibration/intrinsics.hpp"
 #include "smbc/calibration/tag_family.hpp"
 #include "smbc/calibration/tag_detector.hpp"
+#include "smbc/calibration/view_selection.hpp"
 
 namespace smbc::apps {
 
@@ -27,8 +32,32 @@ namespace {
 
 struct Source {
   std::string images, video, image;
-  int camera = -1;
+  int camera = -1;  // -1: not given
 };
+
+// A number > 0. CLI11's PositiveNumber lets NaN through and names its bounds as 309-digit numbers.
+CLI::Validator positive_number() {
+  return CLI::Validator(
+      [](std::string& s) -> std::string {
+        char* end = nullptr;
+        const double v = std::strtod(s.c_str(), &end);
+        if (!s.empty() && end == s.c_str() + s.size() && std::isfinite(v) && v > 0.0) return {};
+        return "must be a positive number, got '" + s + "'";
+      },
+      "POSITIVE");
+}
+
+// A V4L2 camera index N of /dev/videoN (-1 is how the code says "no camera": it must not be given).
+CLI::Validator camera_index() {
+  return CLI::Validator(
+      [](std::string& s) -> std::string {
+        char* end = nullptr;
+        const long v = std::strtol(s.c_str(), &end, 10);
+        if (!s.empty() && end == s.c_str() + s.size() && v >= 0 && v <= 1'000'000) return {};
+        return "must be a camera index 0, 1, ..., got '" + s + "'";
+      },
+      "INDEX");
+}
 
 bool is_image(const fs::path& p) {
   std::string e = p.extension().string();
@@ -37,7 +66,6 @@ bool is_image(const fs::path& p) {
 }
 
 cv::Mat read_image(const fs::path& p, const char* arg) {
-  if (!fs::is_regular_file(p)) core::fail_argument(arg, "no such file '" + p.string() + "'");
   cv::Mat img = cv::imread(p.string(), cv::IMREAD_COLOR);
   if (img.empty()) core::fail_argument(arg, "'" + p.string() + "' is not a readable image");
   return img;
@@ -63,9 +91,36 @@ struct IntrinsicsOptions {
   bool show = false;  // camera: a window with the detection and the coverage so far
 };
 
+// report.json: the numbers of report.txt, unrounded, for scripts (the 1-sigma deviations read 0 for
+// fisheye, where OpenCV gives none, as in the text).
+nlohmann::ordered_json report_json(const IntrinsicsOptions& o, const calibration::IntrinsicsResult& r, std::size_t seen,
+                                   const std::vector<std::string>& missed, const std::vector<std::string>& warnings) {
+  const calibration::Intrinsics& k = r.intrinsics;
+  nlohmann::ordered_json j;
+  j["board"] = o.board;
+  j["model"] = std::string(calibration::kDistortionModelNames.name(k.model));
+  j["image_width"] = k.width;
+  j["image_height"] = k.height;
+  j["views_with_board"] = seen;
+  j["views_without_board"] = missed;
+  j["rms_px"] = r.rms;
+  j["intrinsics"] = {{"fx", k.fx}, {"fy", k.fy}, {"cx", k.cx}, {"cy", k.cy}, {"distortion", k.distortion}};
+  j["std_dev"] = {
+      {"fx", r.std_fx}, {"fy", r.std_fy}, {"cx", r.std_cx}, {"cy", r.std_cy}, {"distortion", r.std_distortion}};
+  j["per_view"] = nlohmann::ordered_json::array();
+  for (std::size_t i = 0; i < r.used.size(); ++i)
+    j["per_view"].push_back({{"name", r.used[i]}, {"error_px", r.view_errors[i]}});
+  j["dropped"] = nlohmann::ordered_json::array();
+  for (std::size_t i = 0; i < r.dropped_names.size(); ++i)
+    j["dropped"].push_back({{"name", r.dropped_names[i]}, {"error_px", r.dropped_errors[i]}});
+  j["warnings"] = warnings;
+  j["calibration_file"] = o.out;
+  j["camera_info_file"] = o.camera_info.empty() ? nlohmann::ordered_json() : nlohmann::ordered_json(o.camera_info);
+  return j;
+}
+
 void run_intrinsics(const IntrinsicsOptions& o) {
-  const int sources = !o.src.images.empty() + !o.src.video.empty() + (o.src.camera >= 0);
-  if (sources != 1) core::fail_input("give exactly one of --images, --video, --camera");
+  // --images / --video / --camera (exactly one), --model: checked by CLI11.
   calibration::BoardSpec board;
   try {
     board = calibration::parse_board(o.board);
@@ -73,9 +128,7 @@ void run_intrinsics(const IntrinsicsOptions& o) {
     core::fail_argument("--board", e.what());
   }
   calibration::IntrinsicsParams params;
-  const auto model = calibration::kDistortionModelNames.parse(o.model);
-  if (!model) core::fail_argument("--model", "must be " + calibration::kDistortionModelNames.choices() + ", got '" + o.model + "'");
-  params.model = *model;
+  params.model = calibration::kDistortionModelNames.parse(o.model).value();
 
   std::vector<calibration::BoardView> views;
   std::vector<std::string> missed;
@@ -99,7 +152,6 @@ void run_intrinsics(const IntrinsicsOptions& o) {
     }
   };
   if (!o.src.images.empty()) {
-    if (!fs::is_directory(o.src.images)) core::fail_argument("--images", "no such folder '" + o.src.images + "'");
     std::vector<fs::path> files;
     for (const auto& e : fs::directory_iterator(o.src.images))
       if (e.is_regular_file() && is_image(e.path())) files.push_back(e.path());
@@ -111,20 +163,29 @@ void run_intrinsics(const IntrinsicsOptions& o) {
       add(img, f.filename().string());
     }
   } else if (!o.src.video.empty()) {
-    if (!fs::is_regular_file(o.src.video)) core::fail_argument("--video", "no such file '" + o.src.video + "'");
     cv::VideoCapture cap(o.src.video, cv::CAP_FFMPEG);
     if (!cap.isOpened()) core::fail_argument("--video", "cannot decode '" + o.src.video + "'");
+    // The container's frame count is an estimate (0 when unknown: no progress line then).
+    const double count = cap.get(cv::CAP_PROP_FRAME_COUNT);
+    std::optional<core::Progress> progress;
+    if (count >= 1.0)
+      progress.emplace("calibrate " + fs::path(o.src.video).filename().string(), static_cast<std::size_t>(count),
+                       "frames");
     cv::Mat f;
-    for (int i = 0; cap.read(f); ++i)
+    for (int i = 0; cap.read(f); ++i) {
       if (i % std::max(1, o.every) == 0) add(f, "frame " + std::to_string(i));
+      if (progress) progress->update(static_cast<std::size_t>(i) + 1);
+    }
   } else {
-    // A live camera: keep a view when the board is seen and has moved since the last kept view
-    // (new coverage), and is still (no motion blur) over two frames.
+    // A live camera: the library's selector keeps a view when the board is still and has moved since
+    // the last kept one.
     cv::VideoCapture cap(o.src.camera, cv::CAP_V4L2);
     if (!cap.isOpened()) core::fail_argument("--camera", "cannot open /dev/video" + std::to_string(o.src.camera));
+    calibration::ViewSelectionParams selection;
+    selection.views = o.views;
+    calibration::ViewSelector selector(selection);
     cv::Mat f;
-    std::vector<cv::Point2f> last_kept, previous;
-    for (int i = 0; static_cast<int>(views.size()) < o.views && i < 30 * 600 && cap.read(f); ++i) {
+    for (int i = 0; !selector.done() && cap.read(f); ++i) {
       calibration::BoardView v;
       const bool seen = calibration::detect_board(f, board, v);
       if (o.show) {
@@ -139,21 +200,11 @@ void run_intrinsics(const IntrinsicsOptions& o) {
         if (cv::waitKey(1) == 27) break;
       }
       if (!seen) {
-        previous.clear();
+        selector.missed();
         continue;
       }
-      auto mean_shift = [](const std::vector<cv::Point2f>& a, const std::vector<cv::Point2f>& b) {
-        if (a.size() != b.size() || a.empty()) return 1e9;
-        double s = 0;
-        for (std::size_t k = 0; k < a.size(); ++k) s += cv::norm(a[k] - b[k]);
-        return s / a.size();
-      };
-      const bool still = mean_shift(v.image_points, previous) < 1.0;
-      const bool fresh = mean_shift(v.image_points, last_kept) > 0.05 * f.cols;
-      previous = v.image_points;
-      if (still && fresh) {
+      if (selector.offer(v, f.cols)) {
         v.name = "frame " + std::to_string(i);
-        last_kept = v.image_points;
         if (size.area() == 0) {
           size = f.size();
           first = f.clone();
@@ -173,6 +224,12 @@ void run_intrinsics(const IntrinsicsOptions& o) {
   }
   calibration::save_calibration_yaml({r.intrinsics, std::nullopt, r.rms}, o.out);
   if (!o.camera_info.empty()) calibration::save_camera_info(r.intrinsics, o.camera_info);
+
+  const std::string few_views = "fewer than 10 views; the standard deviations above say how far to trust it";
+  std::vector<std::string> warnings;  // report.json's; the text says the same in its own places
+  if (r.intrinsics.model == calibration::DistortionModel::Fisheye)
+    warnings.push_back("OpenCV's fisheye calibration gives no standard deviations: they read 0");
+  if (r.used.size() < 10) warnings.push_back(few_views);
 
   std::ostringstream rep;
   rep << std::fixed << std::setprecision(4);
@@ -194,20 +251,22 @@ void run_intrinsics(const IntrinsicsOptions& o) {
     rep << " " << k.distortion[i] << (i < r.std_distortion.size() ? " +- " + std::to_string(r.std_distortion[i]) : "");
   rep << "\nper view (px):";
   for (std::size_t i = 0; i < r.used.size(); ++i) rep << "\n  " << r.used[i] << " " << r.view_errors[i];
-  if (r.used.size() < 10) rep << "\nwarning: fewer than 10 views; the standard deviations above say how far to trust it";
+  if (r.used.size() < 10) rep << "\nwarning: " << few_views;
   rep << "\nwrote " << o.out << (o.camera_info.empty() ? "" : " and " + o.camera_info) << "\n";
   std::cout << rep.str();
   if (!o.report.empty()) {
     make_output_dir(o.report, "--report");
-    AtomicFile txt(fs::path(o.report) / "report.txt");
+    // The set appears whole or not at all: every file is written, then all are committed together.
+    AtomicFile txt(fs::path(o.report) / "report.txt"), json(fs::path(o.report) / "report.json");
     txt.stream() << rep.str();
+    json.stream() << report_json(o, r, views.size(), missed, warnings).dump(2) << "\n";
     std::vector<uchar> cov, und;
     cv::imencode(".png", calibration::coverage_image(views, size), cov);
     cv::imencode(".png", calibration::undistortion_preview(first, r), und);
     AtomicFile c(fs::path(o.report) / "coverage.png"), u(fs::path(o.report) / "undistorted.png");
     c.stream().write(reinterpret_cast<const char*>(cov.data()), static_cast<std::streamsize>(cov.size()));
     u.stream().write(reinterpret_cast<const char*>(und.data()), static_cast<std::streamsize>(und.size()));
-    AtomicFile::commit_all({&txt, &c, &u});
+    AtomicFile::commit_all({&txt, &json, &c, &u});
   }
 }
 
@@ -227,9 +286,10 @@ calibration::CalibrationFile read_calibration(const std::string& file) {
   }
 }
 
-// The floor image, which must be of the calibration's size.
+// The floor image, which must be of the calibration's size. CLI11 allows at most one of --image,
+// --camera (check: exactly one); floor with --points needs neither, so "none" is checked here.
 cv::Mat floor_image(const Source& s, const calibration::Intrinsics& k, const std::string& calib) {
-  if (!s.image.empty() == (s.camera >= 0)) core::fail_input("give exactly one of --image, --camera");
+  if (s.image.empty() && s.camera < 0) core::fail_input("give exactly one of --image, --camera");
   cv::Mat img = s.camera >= 0 ? grab(s.camera) : read_image(s.image, "--image");
   if (img.cols != k.width || img.rows != k.height)
     core::fail_input("the image is " + std::to_string(img.cols) + "x" + std::to_string(img.rows) + " but " + calib +
@@ -287,7 +347,6 @@ std::string ids(const std::vector<int>& v) {
 
 void run_floor(const FloorOptions& o) {
   const calibration::CalibrationFile cal = read_calibration(o.calib);
-  if (o.floor_tags.empty() == o.points.empty()) core::fail_input("give exactly one of --floor-tags, --points");
   std::vector<calibration::FloorCorrespondence> pts;
   std::vector<int> missing;
   if (!o.points.empty()) {
@@ -337,16 +396,23 @@ void run_check(const FloorOptions& o) {
 void add_calibrate_command(CLI::App& app) {
   CLI::App* cal = app.add_subcommand("calibrate", "Camera calibration: intrinsics, the floor pose, and a check");
   cal->require_subcommand(1);
+  const std::string boards =
+      "chessboard:COLSxROWS:SQUARE_M | charuco:COLSxROWS:SQUARE_M:MARKER_M:DICT | "
+      "tag-grid:COLSxROWS:TAG_M:SPACING_M[:FAMILY[:FIRST_ID]]";
+  const std::vector<std::string> models = calibration::kDistortionModelNames.all();
 
   auto io = std::make_shared<IntrinsicsOptions>();
   CLI::App* in = cal->add_subcommand("intrinsics", "Intrinsics and lens distortion from views of a board");
-  in->add_option("--images", io->src.images, "Folder of images");
-  in->add_option("--video", io->src.video, "Video file");
-  in->add_option("--camera", io->src.camera, "V4L2 camera index: views are captured when the board is still and new");
-  in->add_option("--board", io->board, "chessboard:COLSxROWS:SQUARE_M | charuco:COLSxROWS:SQUARE_M:MARKER_M:DICT | tag-grid:COLSxROWS:TAG_M:SPACING_M[:FAMILY[:FIRST_ID]]")->required();
+  CLI::Option_group* in_src = in->add_option_group("source", "Where the views come from");
+  in_src->add_option("--images", io->src.images, "Folder of images")->check(CLI::ExistingDirectory);
+  in_src->add_option("--video", io->src.video, "Video file")->check(CLI::ExistingFile);
+  const char* live = "V4L2 camera index: views are captured when the board is still and new";
+  in_src->add_option("--camera", io->src.camera, live)->check(camera_index());
+  in_src->require_option(1);
+  in->add_option("--board", io->board, boards)->required();
   in->add_option("--out", io->out, "Calibration file to write (OpenCV YAML)")->required();
-  in->add_option("--model", io->model, "plumb_bob | rational | fisheye")->capture_default_str();
-  in->add_option("--report", io->report, "Folder for report.txt, coverage.png, undistorted.png");
+  in->add_option("--model", io->model, "Lens model")->check(CLI::IsMember(models))->capture_default_str();
+  in->add_option("--report", io->report, "Folder for report.txt, report.json, coverage.png, undistorted.png");
   in->add_option("--every", io->every, "Video: use one frame in N")->capture_default_str();
   in->add_option("--views", io->views, "Camera: views to capture")->capture_default_str();
   in->add_flag("--show", io->show, "Camera: a window with the detection and the coverage so far");
@@ -355,21 +421,31 @@ void add_calibrate_command(CLI::App& app) {
 
   auto fo = std::make_shared<FloorOptions>();
   CLI::App* fl = cal->add_subcommand("floor", "The camera's pose over the floor from floor tags or point pairs");
-  fl->add_option("--image", fo->src.image, "Image of the floor");
-  fl->add_option("--camera", fo->src.camera, "V4L2 camera index");
-  fl->add_option("--calib", fo->calib, "Calibration file with the intrinsics")->required();
-  fl->add_option("--floor-tags", fo->floor_tags, "floor.yaml: tags on the floor (id, x, y, yaw_deg, size)");
-  fl->add_option("--points", fo->points, "Pixel/floor point pairs (YAML), instead of tags");
+  CLI::Option_group* fl_img = fl->add_option_group("image", "The floor image (needed with --floor-tags)");
+  fl_img->add_option("--image", fo->src.image, "Image of the floor")->check(CLI::ExistingFile);
+  fl_img->add_option("--camera", fo->src.camera, "V4L2 camera index")->check(camera_index());
+  fl_img->require_option(0, 1);  // --points needs no image
+  fl->add_option("--calib", fo->calib, "Calibration file with the intrinsics")->required()->check(CLI::ExistingFile);
+  CLI::Option_group* fl_src = fl->add_option_group("correspondences", "Where the floor points come from");
+  fl_src->add_option("--floor-tags", fo->floor_tags, "floor.yaml: tags on the floor (id, x, y, yaw_deg, size)")
+      ->check(CLI::ExistingFile);
+  fl_src->add_option("--points", fo->points, "Pixel/floor point pairs (YAML), instead of tags")
+      ->check(CLI::ExistingFile);
+  fl_src->require_option(1);
   fl->add_option("--out", fo->out, "Calibration file to write")->required();
   fl->callback([fo] { run_floor(*fo); });
 
   auto co = std::make_shared<FloorOptions>();
   CLI::App* ck = cal->add_subcommand("check", "Says, in millimetres on the floor, whether the camera has moved");
-  ck->add_option("--calib", co->calib, "Saved calibration file")->required();
-  ck->add_option("--image", co->src.image, "Image of the floor");
-  ck->add_option("--camera", co->src.camera, "V4L2 camera index");
-  ck->add_option("--floor-tags", co->floor_tags, "floor.yaml")->required();
-  ck->add_option("--tolerance-mm", co->tolerance_mm, "Largest RMS floor error that still passes")->capture_default_str();
+  ck->add_option("--calib", co->calib, "Saved calibration file")->required()->check(CLI::ExistingFile);
+  CLI::Option_group* ck_img = ck->add_option_group("image", "The floor image");
+  ck_img->add_option("--image", co->src.image, "Image of the floor")->check(CLI::ExistingFile);
+  ck_img->add_option("--camera", co->src.camera, "V4L2 camera index")->check(camera_index());
+  ck_img->require_option(1);
+  ck->add_option("--floor-tags", co->floor_tags, "floor.yaml")->required()->check(CLI::ExistingFile);
+  ck->add_option("--tolerance-mm", co->tolerance_mm, "Largest RMS floor error that still passes")
+      ->check(positive_number())
+      ->capture_default_str();
   ck->callback([co] { run_check(*co); });
 }
 

@@ -14,7 +14,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("smbc ") + SMBC_VERSION);
   app.footer(
       "Exit codes: 0 the command completed (whatever a run's outcome); 1 a runtime failure; 2 bad input\n"
-      "(arguments or files): one line 'smbc: error: FILE: key 'KEY': PROBLEM' or 'argument ARG: PROBLEM'.");
+      "(arguments or files): one line 'smbc: error: FILE: key 'KEY': PROBLEM' or 'smbc: error: --ARG: PROBLEM'.");
   smbc::apps::add_sim_command(app);
   smbc::apps::add_synth_commands(app);
   smbc::apps::add_calibrate_command(app);

@@ -6,7 +6,6 @@
 #include <iomanip>
 #include <iostream>
 #include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 #include <regex>
 #include <sstream>
@@ -14,10 +13,12 @@
 #include <yaml-cpp/yaml.h>
 
 #include "arguments.hpp"
-#include "smbc/core/input_error.hpp"
-#include "smbc/core/atomic_file.hpp"
 #include "smbc/calibration/tag_family.hpp"
-#include "smbc/core/angle.hpp"
+#include "smbc/calibration/tag_page.hpp"
+#include "smbc/core/atomic_file.hpp"
+#include "smbc/core/input_error.hpp"
+#include "smbc/core/progress.hpp"
+#include "smbc/sim/frame_clock.hpp"
 #include "smbc/sim/renderer.hpp"
 #include "smbc/sim/simulation.hpp"
 
@@ -40,13 +41,26 @@ struct SynthOptions {
   double duration = 0.0;
 };
 
-cv::Size parse_size(const std::string& s) {
+// --size WIDTHxHEIGHT, each side 16..8192 px; on bad input, {} and the problem in `problem`.
+cv::Size parse_size(const std::string& s, std::string& problem) {
   std::smatch m;
-  if (!std::regex_match(s, m, std::regex(R"((\d{1,5})x(\d{1,5}))")))
-    core::fail_argument("--size", "expected WIDTHxHEIGHT, e.g. 1280x720, got '" + s + "'");
+  if (!std::regex_match(s, m, std::regex(R"((\d{1,5})x(\d{1,5}))"))) {
+    problem = "expected WIDTHxHEIGHT, e.g. 1280x720, got '" + s + "'";
+    return {};
+  }
   const int w = std::stoi(m[1]), h = std::stoi(m[2]);
-  if (w < 16 || h < 16 || w > 8192 || h > 8192) core::fail_argument("--size", "each side must be 16..8192 px");
+  if (w < 16 || h < 16 || w > 8192 || h > 8192) {
+    problem = "each side must be 16..8192 px";
+    return {};
+  }
   return {w, h};
+}
+
+cv::Size parse_size(const std::string& s) {
+  std::string problem;
+  const cv::Size size = parse_size(s, problem);
+  if (!problem.empty()) core::fail_argument("--size", problem);
+  return size;
 }
 
 // Frames go to a temporary file or folder beside the target and are renamed at the end.
@@ -64,7 +78,8 @@ class FrameSink {
         writer_.open(temp_.string(), cv::CAP_FFMPEG, cv::VideoWriter::fourcc(cc[0], cc[1], cc[2], cc[3]), fps, size);
         if (writer_.isOpened()) break;
       }
-      if (!writer_.isOpened()) throw std::runtime_error("cannot open an mp4 writer (OpenCV's FFmpeg backend) for '" + target_.string() + "'");
+      if (!writer_.isOpened())
+        throw std::runtime_error("cannot open an mp4 writer (OpenCV's FFmpeg backend) for '" + target_.string() + "'");
     } else {
       target_ = dir / "frames";
       temp_ = dir / ("frames" + tag);
@@ -84,7 +99,8 @@ class FrameSink {
     } else {
       std::ostringstream name;
       name << "frame_" << std::setw(6) << std::setfill('0') << index << ".png";
-      if (!cv::imwrite((temp_ / name.str()).string(), frame)) throw std::runtime_error("cannot write frame " + name.str());
+      if (!cv::imwrite((temp_ / name.str()).string(), frame))
+        throw std::runtime_error("cannot write frame " + name.str());
     }
   }
   void commit() {
@@ -132,12 +148,10 @@ std::string relocated_scenario(const fs::path& file, const fs::path& out_dir) {
          out.c_str() + "\n";
 }
 
+// The options' ranges are CLI11's (add_synth_commands).
 void run_synth(const SynthOptions& o) {
   sim::Scenario sc = sim::load_scenario(o.scenario);
   apply_controller_arg(sc, o.controller);
-  if (!(o.fps > 0.0 && o.fps <= 240.0)) core::fail_argument("--fps", "must be in (0, 240]");
-  if (o.format != "mp4" && o.format != "png") core::fail_argument("--format", "must be mp4 or png, got '" + o.format + "'");
-  if (o.duration < 0.0) core::fail_argument("--duration", "must not be negative");
   if (o.duration > 0.0) sc.duration = o.duration;
   const std::optional<cv::Size> size = o.size.empty() ? std::nullopt : std::optional<cv::Size>(parse_size(o.size));
   const calibration::CameraModel camera = sim::scenario_camera(sc, size);
@@ -156,33 +170,33 @@ void run_synth(const SynthOptions& o) {
     states[i].radius = sc.robots[i].config.body_radius;
     states[i].look = sc.robots[i].look;
   }
+  const sim::FrameClock clock{o.fps, sc.dt, sc.duration};
   std::uint64_t frame = 0;
-  auto render_due = [&] {
-    // Frames at k / fps exactly: the plants are carried forward from the last tick with the wheel
-    // speeds they apply during the next period.
-    while (true) {
-      const double tf = frame / o.fps;
-      if (tf > simulation.time() + sc.dt - 1e-9 || tf > sc.duration + 1e-9) return;
-      const double ahead = tf - simulation.time();
-      for (std::size_t i = 0; i < states.size(); ++i) {
-        const auto& plant = simulation.robots()[i];
-        states[i].velocity = plant.velocity();
-        states[i].pose = control::integrate_pose(plant.pose(), states[i].velocity, ahead);
+  {
+    core::Progress progress("synth " + sc.name, sim::frame_count(clock), "frames");
+    progress.update(0);
+    // The frames due before the next tick, from the plants carried forward (sim/frame_clock.hpp).
+    auto render_due = [&] {
+      while (true) {
+        const double tf = sim::frame_time(frame, clock.fps);
+        if (!sim::frame_due(clock, tf, simulation.time())) return;
+        sim::carry_forward(simulation, tf - simulation.time(), states);
+        frames.write(renderer.render(sc.world, tf, states, frame), frame);
+        for (std::size_t i = 0; i < states.size(); ++i) {
+          const auto c = renderer.tag_corners_px(states[i]);
+          const auto& p = states[i].pose;
+          gt.stream() << frame << ',' << tf << ',' << i << ',' << states[i].look.tag.id << ',' << p.x << ',' << p.y
+                      << ',' << p.yaw;
+          for (const auto& q : c) gt.stream() << ',' << q.x() << ',' << q.y();
+          gt.stream() << '\n';
+        }
+        progress.update(++frame);
       }
-      frames.write(renderer.render(sc.world, tf, states, frame), frame);
-      for (std::size_t i = 0; i < states.size(); ++i) {
-        const auto c = renderer.tag_corners_px(states[i]);
-        const auto& p = states[i].pose;
-        gt.stream() << frame << ',' << tf << ',' << i << ',' << states[i].look.tag.id << ',' << p.x << ',' << p.y << ','
-                    << p.yaw;
-        for (const auto& q : c) gt.stream() << ',' << q.x() << ',' << q.y();
-        gt.stream() << '\n';
-      }
-      ++frame;
-    }
-  };
-  render_due();
-  while (simulation.step()) render_due();  // ends when every robot has stopped, or at the duration
+    };
+    render_due();
+    // Ends when every robot has stopped, or at the duration.
+    while (simulation.step()) render_due();
+  }  // ~Progress clears its line before anything is printed
 
   // The camera file is written by the calibration module under a temporary name, and renamed with
   // the rest, so that a failure leaves no partial set.
@@ -212,7 +226,9 @@ struct TagsOptions {
   std::string out;
 };
 
-std::vector<int> parse_ids(const std::string& s) {
+// --ids: ranges and lists such as "0-9" or "1,4,7"; on bad syntax, what has been read so far and
+// the problem in `problem`. Whether the family has the ids is for run_tags, which knows the family.
+std::vector<int> parse_ids(const std::string& s, std::string& problem) {
   std::vector<int> ids;
   std::stringstream ss(s);
   std::string part;
@@ -220,62 +236,52 @@ std::vector<int> parse_ids(const std::string& s) {
   while (std::getline(ss, part, ',')) {
     if (std::regex_match(part, m, std::regex(R"((\d{1,6})-(\d{1,6}))"))) {
       const int a = std::stoi(m[1]), b = std::stoi(m[2]);
-      if (b < a) core::fail_argument("--ids", "range '" + part + "' runs backwards");
+      if (b < a) {
+        problem = "range '" + part + "' runs backwards";
+        return ids;
+      }
       for (int i = a; i <= b; ++i) ids.push_back(i);
     } else if (std::regex_match(part, std::regex(R"(\d{1,6})"))) {
       ids.push_back(std::stoi(part));
     } else {
-      core::fail_argument("--ids", "expected ids like 0-9 or 1,4,7, got '" + part + "'");
+      problem = "expected ids like 0-9 or 1,4,7, got '" + part + "'";
+      return ids;
     }
   }
-  if (ids.empty()) core::fail_argument("--ids", "no ids given");
+  if (ids.empty()) problem = "no ids given";
   return ids;
 }
 
-// A printable tag: the pattern with a one-cell white quiet border, on a white page with the family,
-// id and printed size in the margin. Pixels per cell are whole, so the printed size is exact at `dpi`.
+// One PNG per id (calibration/tag_page.hpp draws the page), all written or none.
 void run_tags(const TagsOptions& o) {
-  if (!(o.size_mm > 0.0 && o.size_mm <= 2000.0)) core::fail_argument("--size-mm", "must be in (0, 2000]");
-  if (o.dpi < 50 || o.dpi > 2400) core::fail_argument("--dpi", "must be 50..2400");
-  std::vector<int> ids = parse_ids(o.ids);
+  std::string problem;
+  const std::vector<int> ids = parse_ids(o.ids, problem);
+  if (!problem.empty()) core::fail_argument("--ids", problem);  // add_synth_commands checked it already
   int codes = 0;
   try {
-    codes = calibration::tag_family_size(o.family);
+    codes = calibration::tag_family_size(o.family);  // a family of tag_families(): --family checked it
   } catch (const std::invalid_argument& e) {
     core::fail_argument("--family", e.what());
   }
   for (int id : ids)
-    if (id >= codes) core::fail_argument("--ids", o.family + " has ids 0.." + std::to_string(codes - 1) + ", got " + std::to_string(id));
+    if (id >= codes)
+      core::fail_argument("--ids",
+                          o.family + " has ids 0.." + std::to_string(codes - 1) + ", got " + std::to_string(id));
   make_output_dir(o.out);
   std::vector<std::unique_ptr<AtomicFile>> files;
   for (int id : ids) {
-    const calibration::TagImage t = calibration::tag_image(o.family, id);
-    const double px_per_mm = o.dpi / 25.4;
-    const int cell = std::max(1, static_cast<int>(std::lround(o.size_mm * px_per_mm / t.width_at_border)));
-    const double printed_mm = cell * t.width_at_border / px_per_mm;
-    const int pattern = (t.total_width + 2) * cell;  // with the quiet border
-    const int margin = std::max(40, cell), text_h = std::max(40, o.dpi / 6);
-    cv::Mat page(pattern + 2 * margin + text_h, pattern + 2 * margin, CV_8UC1, cv::Scalar(255));
-    for (int r = 0; r < t.total_width; ++r)
-      for (int c = 0; c < t.total_width; ++c)
-        if (t.at(r, c) == 0) cv::rectangle(page, cv::Rect(margin + (c + 1) * cell, margin + (r + 1) * cell, cell, cell), cv::Scalar(0), cv::FILLED);
-    // Thin grey cut marks at the quiet border's corners.
-    cv::rectangle(page, cv::Rect(margin - 1, margin - 1, pattern + 2, pattern + 2), cv::Scalar(200), 1);
-    std::ostringstream label;
-    label << o.family << " id " << id << "  |  " << std::fixed << std::setprecision(1) << printed_mm
-          << " mm black square at " << o.dpi << " dpi (print at 100 %)";
-    const double scale = std::max(0.4, text_h / 60.0);
-    cv::putText(page, label.str(), cv::Point(margin, pattern + 2 * margin + text_h / 2), cv::FONT_HERSHEY_SIMPLEX, scale,
-                cv::Scalar(0), std::max(1, static_cast<int>(scale * 1.5)), cv::LINE_AA);
+    const cv::Mat page = calibration::tag_page({o.family, id, o.size_mm, o.dpi});
     std::vector<uchar> png;
-    cv::imencode(".png", page, png);
+    if (!cv::imencode(".png", page, png))
+      throw std::runtime_error("cannot encode the page of tag " + std::to_string(id));
     std::ostringstream name;
     name << o.family << "_" << std::setw(5) << std::setfill('0') << id << ".png";
     files.push_back(std::make_unique<AtomicFile>(fs::path(o.out) / name.str()));
     files.back()->stream().write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
   }
   for (auto& f : files) f->commit();
-  std::cout << ids.size() << " " << o.family << " tags of " << o.size_mm << " mm at " << o.dpi << " dpi -> " << o.out << "\n";
+  std::cout << ids.size() << " " << o.family << " tags of " << o.size_mm << " mm at " << o.dpi << " dpi -> " << o.out
+            << "\n";
 }
 
 }  // namespace
@@ -283,21 +289,45 @@ void run_tags(const TagsOptions& o) {
 void add_synth_commands(CLI::App& app) {
   auto o = std::make_shared<SynthOptions>();
   CLI::App* sub = app.add_subcommand("synth", "Render a scenario as an overhead camera sees it, with ground truth");
-  sub->add_option("scenario", o->scenario, "Scenario YAML file")->required();
+  add_scenario_argument(sub, "scenario", o->scenario, "Scenario YAML file");
   sub->add_option("--out", o->out, "Output folder")->required();
-  sub->add_option("--fps", o->fps, "Frames per second")->capture_default_str();
-  sub->add_option("--size", o->size, "Image size WIDTHxHEIGHT (default: the scenario's camera)");
-  sub->add_option("--format", o->format, "mp4 | png")->capture_default_str();
-  sub->add_option("--controller", o->controller, "smc | paper-literal | potential-field (default: the scenario's)");
-  sub->add_option("--duration", o->duration, "Seconds to render (default: the scenario's duration)");
+  sub->add_option("--fps", o->fps, "Frames per second")->capture_default_str()->check(number_in(0.0, 240.0, true));
+  sub->add_option("--size", o->size, "Image size WIDTHxHEIGHT (default: the scenario's camera)")
+      ->check(CLI::Validator(
+          [](std::string& s) {
+            std::string problem;
+            parse_size(s, problem);
+            return problem;
+          },
+          "WIDTHxHEIGHT"));
+  sub->add_option("--format", o->format, "mp4: one video file; png: one PNG per frame")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"mp4", "png"}));
+  add_controller_option(sub, o->controller);
+  sub->add_option("--duration", o->duration, "Seconds to render (default: the scenario's duration)")
+      ->check(number_at_least(0.0));
   sub->callback([o] { run_synth(*o); });
 
   auto t = std::make_shared<TagsOptions>();
   CLI::App* tags = app.add_subcommand("tags", "Write printable AprilTag images");
-  tags->add_option("--family", t->family, "libapriltag family")->capture_default_str();
-  tags->add_option("--ids", t->ids, "Ids: ranges and lists, e.g. 0-9 or 1,4,7")->capture_default_str();
-  tags->add_option("--size-mm", t->size_mm, "Printed edge of the tag's square (black border for tag36h11), mm")->capture_default_str();
-  tags->add_option("--dpi", t->dpi, "Printer resolution the image is made for")->capture_default_str();
+  tags->add_option("--family", t->family, "libapriltag family")
+      ->capture_default_str()
+      ->check(CLI::IsMember(calibration::tag_families()));
+  tags->add_option("--ids", t->ids, "Ids: ranges and lists, e.g. 0-9 or 1,4,7")
+      ->capture_default_str()
+      ->check(CLI::Validator(
+          [](std::string& s) {
+            std::string problem;
+            parse_ids(s, problem);
+            return problem;
+          },
+          "IDS"));
+  tags->add_option("--size-mm", t->size_mm, "Printed edge of the tag's square (black border for tag36h11), mm")
+      ->capture_default_str()
+      ->check(number_in(0.0, 2000.0, true));
+  tags->add_option("--dpi", t->dpi, "Printer resolution the image is made for")
+      ->capture_default_str()
+      ->check(CLI::Range(50, 2400));
   tags->add_option("--out", t->out, "Output folder")->required();
   tags->callback([t] { run_tags(*t); });
 }

@@ -407,6 +407,7 @@ IntrinsicsResult calibrate_intrinsics(const std::vector<BoardView>& views, cv::S
                                  std::to_string(image_size.height) + " image (mixed image sizes?)");
   }
 
+  IntrinsicsResult r;
   std::vector<const BoardView*> kept;
   for (const BoardView& v : views) kept.push_back(&v);
   std::vector<std::string> dropped;
@@ -419,11 +420,12 @@ IntrinsicsResult calibrate_intrinsics(const std::vector<BoardView>& views, cv::S
     if (*worst <= threshold || static_cast<int>(kept.size()) - 1 < params.min_views) break;
     const std::size_t w = static_cast<std::size_t>(worst - errors.begin());
     dropped.push_back(kept[w]->name + " (" + format_px(*worst) + " px)");
+    r.dropped_names.push_back(kept[w]->name);
+    r.dropped_errors.push_back(*worst);
     kept.erase(kept.begin() + static_cast<std::ptrdiff_t>(w));
     c = run_calibration(kept, image_size, params.model);
   }
 
-  IntrinsicsResult r;
   Intrinsics& k = r.intrinsics;
   k.width = image_size.width;
   k.height = image_size.height;

@@ -13,25 +13,6 @@
 
 namespace smbc::control {
 
-std::optional<ControllerKind> parse_controller_kind(std::string_view name) {
-  if (name == "smc") return ControllerKind::Smc;
-  if (name == "paper-literal") return ControllerKind::PaperLiteral;
-  if (name == "potential-field") return ControllerKind::PotentialField;
-  return std::nullopt;
-}
-
-std::string_view to_string(ControllerKind kind) {
-  switch (kind) {
-    case ControllerKind::PaperLiteral:
-      return "paper-literal";
-    case ControllerKind::PotentialField:
-      return "potential-field";
-    case ControllerKind::Smc:
-      break;
-  }
-  return "smc";
-}
-
 namespace {
 
 void require(bool ok, const char* name, const char* what, double value) {

@@ -23,7 +23,7 @@ InputError InputError::located(const std::string& file, const std::string& key) 
 
 std::string InputError::message(const std::string& file, const std::string& key, const std::string& argument,
                                 const std::string& problem) {
-  if (!argument.empty()) return "argument " + argument + ": " + problem;
+  if (!argument.empty()) return argument + ": " + problem;  // as CLI11 words its own errors
   if (file.empty()) return key.empty() ? problem : key + ": " + problem;
   return key.empty() ? file + ": " + problem : file + ": key '" + key + "': " + problem;
 }

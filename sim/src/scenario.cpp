@@ -87,14 +87,7 @@ void read_world(core::MapReader& top, World& w, const std::filesystem::path& dir
       m.path = read_points(r.node("path"), file, r.key_path("path"), 2);
       m.speed = r.positive("speed", m.speed);
       m.start_time = r.non_negative("start_time", 0.0);
-      const std::string mode = r.string("mode", "back-and-forth");
-      if (mode == "loop") {
-        m.mode = MovingObstacle::Mode::Loop;
-      } else if (mode == "back-and-forth") {
-        m.mode = MovingObstacle::Mode::BackAndForth;
-      } else {
-        r.fail("mode", "must be loop or back-and-forth, got '" + mode + "'");
-      }
+      m.mode = r.choice("mode", MovingObstacle::kModeNames, m.mode);
       r.done();
       w.moving.push_back(std::move(m));
     }
@@ -137,10 +130,7 @@ control::RobotConfig read_robot_config(core::MapReader& r, control::RobotConfig 
 }
 
 control::ControllerParams read_controller_params(core::MapReader& r, control::ControllerParams p) {
-  const std::string kind = r.string("type", std::string(control::to_string(p.kind)));
-  const auto k = control::parse_controller_kind(kind);
-  if (!k) r.fail("type", "must be smc, paper-literal or potential-field, got '" + kind + "'");
-  p.kind = *k;
+  p.kind = r.choice("type", control::kControllerKindNames, p.kind);
   p.k_rep = r.positive("k_rep", p.k_rep);
   p.dtg.k_att = r.positive("k_att", p.dtg.k_att);
   p.goal_tolerance = r.positive("goal_tolerance", p.goal_tolerance);
@@ -149,14 +139,7 @@ control::ControllerParams read_controller_params(core::MapReader& r, control::Co
   p.dtg.d_phi = r.non_negative("dtg_d_phi", p.dtg.d_phi);
   p.oa.d_r = r.non_negative("oa_d_r", p.oa.d_r);
   p.oa.d_phi = r.non_negative("oa_d_phi", p.oa.d_phi);
-  const std::string shape = r.string("weight", p.oa.weight == control::WeightShape::Linear ? "linear" : "cosine");
-  if (shape == "cosine") {
-    p.oa.weight = control::WeightShape::Cosine;
-  } else if (shape == "linear") {
-    p.oa.weight = control::WeightShape::Linear;
-  } else {
-    r.fail("weight", "must be cosine or linear, got '" + shape + "'");
-  }
+  p.oa.weight = r.choice("weight", control::kWeightShapeNames, p.oa.weight);
   p.oa.side_hysteresis = r.non_negative("side_hysteresis", p.oa.side_hysteresis);
   p.oa.d_safe = r.positive("d_safe", p.oa.d_safe);
   p.oa.stop_margin = r.non_negative("stop_margin", p.oa.stop_margin);
@@ -198,7 +181,7 @@ std::string robots_yaml(const Scenario& sc) {
   YAML::Emitter out;
   out << YAML::Comment("Robots and controller of scenario '" + sc.name + "', written by smbc.");
   out << YAML::BeginMap << YAML::Key << "controller" << YAML::Value << YAML::BeginMap;
-  name(out, "type", control::to_string(c.kind));
+  name(out, "type", control::kControllerKindNames.name(c.kind));
   num(out, "v_max", c.velocity.v_max);
   num(out, "accel", c.velocity.accel);
   num(out, "goal_tolerance", c.goal_tolerance);
@@ -208,7 +191,7 @@ std::string robots_yaml(const Scenario& sc) {
   num(out, "dtg_d_phi", c.dtg.d_phi);
   num(out, "oa_d_r", c.oa.d_r);
   num(out, "oa_d_phi", c.oa.d_phi);
-  name(out, "weight", c.oa.weight == control::WeightShape::Linear ? "linear" : "cosine");
+  name(out, "weight", control::kWeightShapeNames.name(c.oa.weight));
   num(out, "side_hysteresis", c.oa.side_hysteresis);
   num(out, "d_safe", c.oa.d_safe);
   num(out, "stop_margin", c.oa.stop_margin);

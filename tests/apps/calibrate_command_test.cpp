@@ -2,18 +2,22 @@
 // (SMBC_EXE), each in a fresh temporary folder, and check
 //   1. intrinsics on OpenCV's "left" chessboard set (/work/shared/data, skipped when absent)
 //      against the published result of OpenCV's own test (recipe A of the data set's README:
-//      K = [532.81 0 342.50; 0 532.93 233.89], RMS 0.1963 px), the report folder and the
-//      rational model;
+//      K = [532.81 0 342.50; 0 532.93 233.89], RMS 0.1963 px), the report folder (report.json
+//      with the numbers of report.txt and of the calibration file; the set written whole or not at
+//      all), the rational model, a video of the same views (its progress line only on a terminal);
 //   2. intrinsics on bad input: exit code 2, one line "smbc: error: ..." naming the cause, and no
 //      calibration file;
 //   3. floor on a synthetic doors frame (`smbc synth`, whose camera.yaml is the true camera):
 //      the pose from the floor tags within 3 mm and 0.1 deg, and from exact pixel/floor pairs
-//      within 1 mm;
+//      within 1 mm (with or without an image);
 //   4. floor on bad input: exit code 2, one line, no output;
-//   5. check: the true calibration holds; one whose camera moved 3 cm does not (exit 1).
+//   5. check: the true calibration holds; one whose camera moved 3 cm does not (exit 1); a
+//      tolerance that is not positive is bad input (exit 2).
 #include <gtest/gtest.h>
 
 #include "test_support.hpp"
+#include <fcntl.h>
+#include <pty.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -31,10 +35,13 @@
 #include <iterator>
 #include <limits>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <numbers>
+#include <optional>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
 #include <random>
 #include <sstream>
 #include <string>
@@ -91,6 +98,41 @@ bool is_png(const fs::path& p) {
 
 double angle_deg(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
   return Eigen::AngleAxisd(a.transpose() * b).angle() * 180.0 / std::numbers::pi;
+}
+
+// Runs `smbc ARGS` with stderr (and stdin) on a pseudo-terminal, so that what draws only on a
+// terminal draws, and stdout to /dev/null; returns everything the terminal received, or nothing when
+// the machine has no pseudo-terminals to give.
+std::optional<std::string> run_on_a_terminal(const std::vector<std::string>& args, int& exit_code) {
+  std::vector<std::string> all = {kExe.string()};
+  all.insert(all.end(), args.begin(), args.end());
+  std::vector<char*> argv;  // built before fork: the child only calls async-signal-safe functions
+  for (std::string& a : all) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  int master = -1;
+  const pid_t pid = ::forkpty(&master, nullptr, nullptr, nullptr);
+  if (pid < 0) {
+    exit_code = -1;
+    return std::nullopt;
+  }
+  if (pid == 0) {
+    const int null = ::open("/dev/null", O_WRONLY);
+    if (null >= 0) ::dup2(null, STDOUT_FILENO);
+    ::execv(argv[0], argv.data());
+    ::_exit(127);
+  }
+  std::string got;
+  std::array<char, 4096> buf{};
+  for (;;) {  // read() fails with EIO once the child has exited and the terminal is drained
+    const ssize_t n = ::read(master, buf.data(), buf.size());
+    if (n <= 0) break;
+    got.append(buf.data(), static_cast<std::size_t>(n));
+  }
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  ::close(master);
+  exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return got;
 }
 
 std::string intrinsics_args(const fs::path& images, const fs::path& out, const std::string& extra = "") {
@@ -181,6 +223,188 @@ TEST_F(CalibrateIntrinsics, ReportFolderHasTextAndImages) {
   }
 }
 
+// report.json holds the numbers of report.txt unrounded (the text prints 4 decimals, its
+// deviations of the distortion 6) and those of the calibration file (written with 16 digits).
+TEST_F(CalibrateIntrinsics, ReportJsonHasTheNumbersOfTheTextAndTheCalibrationFile) {
+  const RunResult& r = shared();
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  ASSERT_TRUE(fs::is_regular_file(report() / "report.json"));
+  const nlohmann::json j = nlohmann::json::parse(read_text(report() / "report.json"));
+  const std::string txt = read_text(report() / "report.txt");
+  const cal::CalibrationFile f = cal::load_calibration_yaml(out());
+  const cal::Intrinsics& k = f.intrinsics;
+
+  EXPECT_EQ(j.at("board"), "chessboard:9x6:1.0");
+  EXPECT_EQ(j.at("model"), "plumb_bob");
+  EXPECT_EQ(j.at("image_width"), k.width);
+  EXPECT_EQ(j.at("image_height"), k.height);
+  EXPECT_EQ(j.at("views_with_board"), 13);
+  EXPECT_TRUE(j.at("views_without_board").empty());
+  EXPECT_NE(txt.find("views: 13 with the board, 0 without\n"), std::string::npos) << txt;
+
+  const double rms = j.at("rms_px");
+  EXPECT_NEAR(rms, number_after(txt, "RMS reprojection error: "), 0.5e-4 + 1e-12);
+  EXPECT_NEAR(rms, f.avg_reprojection_error, 1e-12 * rms);
+
+  // "fx F +- S  fy F +- S  cx F +- S  cy F +- S (px, 1 sigma)"
+  const nlohmann::json& in = j.at("intrinsics");
+  const nlohmann::json& sd = j.at("std_dev");
+  double v[8] = {};
+  const std::size_t at = txt.find("\nfx ");
+  ASSERT_NE(at, std::string::npos) << txt;
+  ASSERT_EQ(std::sscanf(txt.c_str() + at + 1, "fx %lf +- %lf  fy %lf +- %lf  cx %lf +- %lf  cy %lf +- %lf", &v[0],
+                        &v[1], &v[2], &v[3], &v[4], &v[5], &v[6], &v[7]),
+            8)
+      << txt;
+  const char* names[4] = {"fx", "fy", "cx", "cy"};
+  const double file[4] = {k.fx, k.fy, k.cx, k.cy};
+  for (int i = 0; i < 4; ++i) {
+    const double value = in.at(names[i]), sigma = sd.at(names[i]);
+    EXPECT_NEAR(value, v[2 * i], 0.5e-4 + 1e-9) << names[i];
+    EXPECT_NEAR(value, file[i], 1e-12 * std::abs(file[i])) << names[i];
+    EXPECT_NEAR(sigma, v[2 * i + 1], 0.5e-4 + 1e-9) << names[i];
+    EXPECT_GT(sigma, 0.0) << names[i];
+  }
+  // "distortion: D +- S D +- S ..."
+  ASSERT_EQ(in.at("distortion").size(), 5u);
+  ASSERT_EQ(sd.at("distortion").size(), 5u);
+  std::istringstream dist(txt.substr(txt.find("\ndistortion:") + 12));
+  for (std::size_t i = 0; i < 5; ++i) {
+    double d = 0, s = 0;
+    std::string pm;
+    ASSERT_TRUE(dist >> d >> pm >> s) << txt;
+    EXPECT_EQ(pm, "+-");
+    EXPECT_NEAR(in.at("distortion")[i].get<double>(), d, 0.5e-4 + 1e-12) << i;
+    EXPECT_NEAR(in.at("distortion")[i].get<double>(), k.distortion[i], 1e-12) << i;
+    EXPECT_NEAR(sd.at("distortion")[i].get<double>(), s, 0.5e-6 + 1e-12) << i;
+  }
+
+  // Per view: the text's names in its order, each error within the text's rounding.
+  const nlohmann::json& per_view = j.at("per_view");
+  ASSERT_EQ(per_view.size(), 13u);
+  const std::string tail = txt.substr(txt.find("per view (px):"));
+  std::vector<double> errors;
+  for (const nlohmann::json& e : per_view) {
+    const std::string name = e.at("name");
+    const double err = e.at("error_px");
+    errors.push_back(err);
+    EXPECT_NEAR(err, number_after(tail, "\n  " + name + " "), 0.5e-4 + 1e-12) << name;
+  }
+  EXPECT_EQ(per_view.front().at("name"), "left01.jpg");
+  EXPECT_EQ(per_view.back().at("name"), "left14.jpg");
+  // The RMS over the views is the root of the mean squared per-view error (54 points each).
+  double sum2 = 0.0;
+  for (double e : errors) sum2 += e * e;
+  EXPECT_NEAR(std::sqrt(sum2 / errors.size()), rms, 1e-6);
+  EXPECT_TRUE(j.at("dropped").empty());
+  EXPECT_TRUE(j.at("warnings").empty());
+  EXPECT_EQ(j.at("calibration_file"), out().string());
+  EXPECT_TRUE(j.at("camera_info_file").is_null());
+}
+
+// A view whose corners are warped by up to 2 px (a ripple no lens model fits) is dropped: both
+// reports name it with its error; report.json also lists a missed view and the few-views warning.
+TEST_F(CalibrateIntrinsics, ReportJsonNamesDroppedAndMissedViews) {
+  TempDir d;
+  const fs::path imgs = d.path() / "imgs";
+  fs::create_directory(imgs);
+  for (const char* n : {"left01.jpg", "left02.jpg", "left03.jpg", "left04.jpg", "left06.jpg", "left07.jpg"})
+    fs::copy_file(kLeft / n, imgs / n);
+  const cv::Mat src = cv::imread((kLeft / "left05.jpg").string(), cv::IMREAD_COLOR);
+  ASSERT_FALSE(src.empty());
+  cv::Mat mx(src.size(), CV_32F), my(src.size(), CV_32F);
+  for (int y = 0; y < src.rows; ++y)
+    for (int x = 0; x < src.cols; ++x) {
+      mx.at<float>(y, x) = static_cast<float>(x + 2.0 * std::sin(2.0 * std::numbers::pi * y / 70.0));
+      my.at<float>(y, x) = static_cast<float>(y + 2.0 * std::sin(2.0 * std::numbers::pi * x / 70.0));
+    }
+  cv::Mat rippled;
+  cv::remap(src, rippled, mx, my, cv::INTER_CUBIC, cv::BORDER_REPLICATE);
+  ASSERT_TRUE(cv::imwrite((imgs / "left05.png").string(), rippled));
+  ASSERT_TRUE(cv::imwrite((imgs / "blank.png").string(), cv::Mat(src.size(), CV_8UC3, cv::Scalar::all(128))));
+  const fs::path out = d.path() / "out.yaml", rep = d.path() / "rep";
+  const RunResult r = run(intrinsics_args(imgs, out, "--report " + quote(rep)));
+  ASSERT_EQ(r.exit_code, 0) << "stdout: " << r.out << "\nstderr: " << r.err;
+  const nlohmann::json j = nlohmann::json::parse(read_text(rep / "report.json"));
+  const std::string txt = read_text(rep / "report.txt");
+  EXPECT_EQ(txt, r.out);
+  EXPECT_EQ(j.at("views_with_board"), 7);
+  EXPECT_EQ(j.at("views_without_board"), nlohmann::json::array({"blank.png"}));
+  EXPECT_NE(txt.find("views: 7 with the board, 1 without (blank.png)"), std::string::npos) << txt;
+  ASSERT_EQ(j.at("dropped").size(), 1u) << txt;
+  EXPECT_EQ(j.at("dropped")[0].at("name"), "left05.png");
+  const double err = j.at("dropped")[0].at("error_px");
+  EXPECT_NEAR(err, number_after(txt, "dropped left05.png ("), 0.005 + 1e-9) << txt;
+  EXPECT_GT(err, 0.5);
+  EXPECT_EQ(j.at("per_view").size(), 6u);
+  for (const nlohmann::json& v : j.at("per_view")) EXPECT_NE(v.at("name"), "left05.png");
+  ASSERT_EQ(j.at("warnings").size(), 1u);
+  EXPECT_NE(txt.find("warning: " + j.at("warnings")[0].get<std::string>()), std::string::npos) << txt;
+}
+
+// The report is one set: when one of its files cannot be replaced (a folder is in the way of
+// report.json), none is written, and no temporary is left.
+TEST_F(CalibrateIntrinsics, ReportSetIsWrittenWholeOrNotAtAll) {
+  TempDir d;
+  const fs::path out = d.path() / "out.yaml", rep = d.path() / "rep";
+  fs::create_directories(rep / "report.json");
+  const RunResult r = run(intrinsics_args(kLeft, out, "--report " + quote(rep)));
+  EXPECT_EQ(r.exit_code, 1) << "stdout: " << r.out << "\nstderr: " << r.err;
+  expect_one_error_line(r);
+  EXPECT_NE(r.err.find("report.json"), std::string::npos) << r.err;
+  EXPECT_EQ(entries(rep), std::vector<std::string>{"report.json"});
+  EXPECT_TRUE(entries(rep / "report.json").empty());
+}
+
+// The left set as a video (MJPG, one view per frame): the same views, named by frame; the progress
+// line is drawn on a terminal only.
+TEST_F(CalibrateIntrinsics, VideoOfTheViewsWithAProgressLineOnATerminal) {
+  TempDir d;
+  const fs::path video = d.path() / "left.avi";
+  {
+    cv::VideoWriter w(video.string(), cv::CAP_FFMPEG, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 5.0,
+                      cv::Size(640, 480));
+    if (!w.isOpened())
+      w.open(video.string(), cv::CAP_OPENCV_MJPEG, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 5.0,
+             cv::Size(640, 480));
+    ASSERT_TRUE(w.isOpened()) << "no MJPG writer";
+    for (int i = 1; i <= 14; ++i) {
+      if (i == 10) continue;  // upstream has no left10
+      const cv::Mat img =
+          cv::imread((kLeft / ((i < 10 ? "left0" : "left") + std::to_string(i) + ".jpg")).string(), cv::IMREAD_COLOR);
+      ASSERT_FALSE(img.empty());
+      w.write(img);
+    }
+  }
+  const fs::path out = d.path() / "out.yaml";
+  const std::string args =
+      "calibrate intrinsics --video " + quote(video) + " --every 1 --board chessboard:9x6:1.0 --out ";
+  const RunResult r = run(args + quote(out));
+  ASSERT_EQ(r.exit_code, 0) << "stdout: " << r.out << "\nstderr: " << r.err;
+  EXPECT_TRUE(r.err.empty()) << "a progress line on a pipe: " << r.err;
+  EXPECT_NE(r.out.find("views: 13 with the board, 0 without"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\n  frame 0 "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\n  frame 12 "), std::string::npos) << r.out;
+  const cal::CalibrationFile f = cal::load_calibration_yaml(out);
+  EXPECT_NEAR(f.intrinsics.fx, 532.81, 3.0);  // JPEG twice over: about the stills' result
+
+  // On a terminal, with --every 2 (frames 0, 2, ..., 12 used), the progress line counts all 13 frames.
+  const fs::path out2 = d.path() / "out2.yaml";
+  int code = -1;
+  const std::optional<std::string> terminal = run_on_a_terminal(
+      {"calibrate", "intrinsics", "--video", video.string(), "--every", "2", "--board", "chessboard:9x6:1.0", "--out",
+       out2.string()},
+      code);
+  if (!terminal) GTEST_SKIP() << "no pseudo-terminal (forkpty failed): the progress line is not checked";
+  const std::string& tty = *terminal;
+  ASSERT_EQ(code, 0) << tty;
+  EXPECT_NE(tty.find("calibrate left.avi: "), std::string::npos) << tty;
+  EXPECT_NE(tty.find("/13 frames ("), std::string::npos) << tty;
+  EXPECT_NE(tty.find(" left"), std::string::npos) << tty;
+  EXPECT_NE(tty.find("13/13 frames (100 %)"), std::string::npos) << tty;
+  EXPECT_TRUE(fs::is_regular_file(out2));
+}
+
 TEST_F(CalibrateIntrinsics, RationalModelWritesEightCoefficients) {
   TempDir d;
   const fs::path out = d.path() / "rational.yaml";
@@ -257,7 +481,7 @@ TEST(CalibrateIntrinsicsBadInput, MissingFolder) {
   TempDir d;
   const fs::path out = d.path() / "out.yaml";
   expect_bad_input(run(intrinsics_args(d.path() / "no_such_folder", out)), out,
-                   {"--images", "no such folder", "no_such_folder"});
+                   {"--images", "Directory does not exist", "no_such_folder"});
 }
 
 TEST(CalibrateIntrinsicsBadInput, BadBoardString) {
@@ -272,9 +496,32 @@ TEST(CalibrateIntrinsicsBadInput, TwoSourcesAtOnce) {
   TempDir d;
   const fs::path imgs = d.path() / "imgs";
   fs::create_directory(imgs);
+  write_text(d.path() / "v.mp4", "");  // it exists: the count, not the file, is what is wrong
   const fs::path out = d.path() / "out.yaml";
   const RunResult r = run(intrinsics_args(imgs, out, "--video " + quote(d.path() / "v.mp4")));
-  expect_bad_input(r, out, {"exactly one of", "--images", "--video"});
+  expect_bad_input(r, out, {"Exactly 1 option", "--images", "--video", "2 were given"});
+}
+
+TEST(CalibrateIntrinsicsBadInput, NoSource) {
+  TempDir d;
+  const fs::path out = d.path() / "out.yaml";
+  expect_bad_input(run("calibrate intrinsics --board chessboard:9x6:1.0 --out " + quote(out)), out,
+                   {"Exactly 1 option", "--images", "--video", "--camera"});
+}
+
+TEST(CalibrateIntrinsicsBadInput, MissingVideo) {
+  TempDir d;
+  const fs::path out = d.path() / "out.yaml";
+  const RunResult r = run("calibrate intrinsics --video " + quote(d.path() / "no_such.mp4") +
+                          " --board chessboard:9x6:1.0 --out " + quote(out));
+  expect_bad_input(r, out, {"--video", "File does not exist", "no_such.mp4"});
+}
+
+TEST(CalibrateIntrinsicsBadInput, NegativeCameraIndex) {
+  TempDir d;
+  const fs::path out = d.path() / "out.yaml";
+  expect_bad_input(run("calibrate intrinsics --camera -1 --board chessboard:9x6:1.0 --out " + quote(out)), out,
+                   {"--camera", "-1"});
 }
 
 TEST(CalibrateIntrinsicsBadInput, UnknownLensModel) {
@@ -357,7 +604,66 @@ TEST(CalibrateFloor, FromPointPairsRecoversTheTrueCamera) {
   EXPECT_LT(number_after(r.out, "on the floor "), 0.5) << r.out;
 }
 
+// Point pairs need no image: --image and --camera may both be left out.
+TEST(CalibrateFloor, FromPointPairsWithoutAnImage) {
+  ASSERT_TRUE(fs::is_regular_file(truth()));
+  const cal::CameraModel want = cal::load_camera_yaml(truth());
+  TempDir d;
+  std::ostringstream yaml;
+  yaml << std::setprecision(17) << "points:\n";
+  for (const auto& [x, y] :
+       std::vector<std::pair<double, double>>{{0.6, 0.7}, {5.4, 0.7}, {5.4, 3.3}, {0.6, 3.3}, {3.0, 2.0}}) {
+    const auto px = want.project(Vector3d(x, y, 0.0));
+    ASSERT_TRUE(px.has_value());
+    yaml << "  - {pixel: [" << px->x() << ", " << px->y() << "], floor: [" << x << ", " << y << "]}\n";
+  }
+  write_text(d.path() / "pairs.yaml", yaml.str());
+  const fs::path out = d.path() / "floor.yaml";
+  const RunResult r = run("calibrate floor --calib " + quote(truth()) + " --points " + quote(d.path() / "pairs.yaml") +
+                          " --out " + quote(out));
+  ASSERT_EQ(r.exit_code, 0) << "stdout: " << r.out << "\nstderr: " << r.err;
+  EXPECT_LT(1000.0 * (cal::load_camera_yaml(out).position() - want.position()).norm(), 1.0);
+}
+
 // ---- 4. floor on bad input -------------------------------------------------------------------
+
+TEST(CalibrateFloorBadInput, BothFloorTagsAndPoints) {
+  TempDir d;
+  write_text(d.path() / "pairs.yaml", "points: []\n");
+  const fs::path out = d.path() / "out.yaml";
+  expect_bad_input(
+      run(floor_args(frame(), truth(),
+                     "--floor-tags " + quote(kFloorTags) + " --points " + quote(d.path() / "pairs.yaml"), out)),
+      out, {"Exactly 1 option", "--floor-tags", "--points", "2 were given"});
+}
+
+TEST(CalibrateFloorBadInput, NeitherFloorTagsNorPoints) {
+  TempDir d;
+  const fs::path out = d.path() / "out.yaml";
+  expect_bad_input(run(floor_args(frame(), truth(), "", out)), out, {"Exactly 1 option", "--floor-tags", "--points"});
+}
+
+TEST(CalibrateFloorBadInput, FloorTagsWithoutAnImage) {
+  TempDir d;
+  const fs::path out = d.path() / "out.yaml";
+  expect_bad_input(
+      run("calibrate floor --calib " + quote(truth()) + " --floor-tags " + quote(kFloorTags) + " --out " + quote(out)),
+      out, {"exactly one of", "--image", "--camera"});
+}
+
+TEST(CalibrateFloorBadInput, BothImageAndCamera) {
+  TempDir d;
+  const fs::path out = d.path() / "out.yaml";
+  expect_bad_input(run(floor_args(frame(), truth(), "--camera 0 --floor-tags " + quote(kFloorTags), out)), out,
+                   {"at most 1", "--image", "--camera"});
+}
+
+TEST(CalibrateFloorBadInput, MissingImage) {
+  TempDir d;
+  const fs::path out = d.path() / "out.yaml";
+  expect_bad_input(run(floor_args(d.path() / "no_such.png", truth(), "--floor-tags " + quote(kFloorTags), out)), out,
+                   {"--image", "File does not exist", "no_such.png"});
+}
 
 TEST(CalibrateFloorBadInput, FloorTagsNotSeen) {
   TempDir d;
@@ -409,7 +715,7 @@ TEST(CalibrateFloorBadInput, MissingCalibFile) {
   TempDir d;
   const fs::path out = d.path() / "out.yaml";
   expect_bad_input(run(floor_args(frame(), d.path() / "no_such_camera.yaml", "--floor-tags " + quote(kFloorTags), out)),
-                   out, {"no_such_camera.yaml", "cannot read"});
+                   out, {"--calib", "File does not exist", "no_such_camera.yaml"});
 }
 
 TEST(CalibrateFloorBadInput, CalibFileWithoutIntrinsics) {
@@ -439,6 +745,30 @@ TEST(CalibrateCheck, TheTrueCalibrationHolds) {
   const double mm = number_after(r.out, "floor error ");
   EXPECT_TRUE(mm >= 0.0 && mm < 5.0) << r.out;
   EXPECT_NE(r.out.find(" mm RMS"), std::string::npos) << r.out;
+}
+
+// A tolerance that is not a positive number is bad input (it used to read as "the camera has moved",
+// exit 1).
+TEST(CalibrateCheck, AToleranceThatIsNotPositiveIsBadInput) {
+  for (const char* t : {"-1", "0", "nan", "five"}) {
+    const RunResult r = run(check_args(truth()) + " --tolerance-mm " + t);
+    EXPECT_EQ(r.exit_code, 2) << t << "\nstdout: " << r.out << "\nstderr: " << r.err;
+    expect_one_error_line(r);
+    EXPECT_NE(r.err.find("--tolerance-mm"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(t), std::string::npos) << r.err;
+    EXPECT_TRUE(r.out.empty()) << r.out;
+  }
+}
+
+TEST(CalibrateCheck, ExactlyOneOfImageAndCamera) {
+  const RunResult none = run("calibrate check --calib " + quote(truth()) + " --floor-tags " + quote(kFloorTags));
+  EXPECT_EQ(none.exit_code, 2) << none.err;
+  expect_one_error_line(none);
+  EXPECT_NE(none.err.find("Exactly 1 option from [--image,--camera]"), std::string::npos) << none.err;
+  const RunResult both = run(check_args(truth()) + " --camera 0");
+  EXPECT_EQ(both.exit_code, 2) << both.err;
+  expect_one_error_line(both);
+  EXPECT_NE(both.err.find("--image,--camera"), std::string::npos) << both.err;
 }
 
 TEST(CalibrateCheck, AMovedCameraFails) {

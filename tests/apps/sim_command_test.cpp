@@ -315,6 +315,19 @@ TEST(SimCommand, StartWithTwoNumbers) {
   EXPECT_TRUE(entries(out).empty()) << join(entries(out));
 }
 
+TEST(SimCommand, StartNotFinite) {
+  for (const char* start : {"1,2,nan", "inf,2,0"}) {
+    SCOPED_TRACE(start);
+    TempDir tmp;
+    const fs::path out = tmp.path() / "out";
+    const RunResult r = run(sim_args("doors.yaml", out, std::string("--start ") + start));
+    EXPECT_EQ(r.exit_code, 2);
+    expect_one_error_line(r);
+    EXPECT_NE(r.err.find("--start"), std::string::npos) << r.err;
+    EXPECT_TRUE(entries(out).empty()) << join(entries(out));
+  }
+}
+
 TEST(SimCommand, GoalNotANumber) {
   TempDir tmp;
   const fs::path out = tmp.path() / "out";
@@ -346,6 +359,19 @@ TEST(SimCommand, NoSubcommandOrUnknownOption) {
   EXPECT_EQ(unknown.exit_code, 2);
   expect_one_error_line(unknown);
   EXPECT_TRUE(entries(tmp.path() / "out").empty());
+}
+
+TEST(SimCommand, ControllerNamesAreExact) {
+  // --controller takes the names of the controller kinds as they are written, nothing close to them.
+  for (const char* c : {"SMC", "paper_literal", "potential"}) {
+    SCOPED_TRACE(c);
+    TempDir tmp;
+    const RunResult r = run(sim_args("doors.yaml", tmp.path() / "out", std::string("--controller ") + c));
+    EXPECT_EQ(r.exit_code, 2);
+    expect_one_error_line(r);
+    EXPECT_NE(r.err.find("--controller"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(c), std::string::npos) << r.err;
+  }
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -443,6 +469,70 @@ TEST(SimCommand, PotentialFieldStallsInTheTrap) {
   const Csv csv = read_csv(out / "log.csv");
   ASSERT_FALSE(csv.rows.empty());
   EXPECT_LT(csv.rows.back()[X], 3.0);
+}
+
+// ---------------------------------------------------------------------------------------------
+// (g) smbc compare: the table, the run folders, the sweep, and its arguments.
+
+std::string compare_args(const std::vector<std::string>& scenarios, const fs::path& out, const std::string& extra = "") {
+  std::string args = "compare";
+  for (const auto& s : scenarios) args += " " + quote((kScenarios / s).string());
+  return args + " --out " + quote(out.string()) + (extra.empty() ? "" : " " + extra);
+}
+
+TEST(CompareCommand, WritesTheTableAndOneRunFolderEach) {
+  TempDir tmp;
+  const fs::path out = tmp.path() / "out";
+  const RunResult r = run(compare_args({"stationary.yaml"}, out));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.err, "");  // no progress line: stderr is not a terminal
+  EXPECT_EQ(entries(out), (std::vector<std::string>{"stationary-paper-literal", "stationary-potential-field",
+                                                    "stationary-smc", "table.md"}));
+  for (const char* run_dir : {"stationary-smc", "stationary-paper-literal", "stationary-potential-field"}) {
+    SCOPED_TRACE(run_dir);
+    EXPECT_EQ(entries(out / run_dir), (std::vector<std::string>{"log.csv", "summary.json", "trajectory.png"}));
+    EXPECT_EQ(read_csv(out / run_dir / "log.csv").header, kHeader);
+  }
+  const std::string table = read_text(out / "table.md");
+  EXPECT_EQ(table.rfind("| scenario | smc | paper-literal | potential-field |\n|---|---|---|---|\n| stationary | reached, ", 0),
+            0u)
+      << table;
+  // stdout: one line per run, then the table.
+  EXPECT_NE(r.out.find("stationary [smc]: all reached, no collision"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.substr(r.out.size() - table.size()), table);
+}
+
+TEST(CompareCommand, PerturbCountsArrivalsOverNineStarts) {
+  TempDir tmp;
+  const fs::path out = tmp.path() / "out";
+  const RunResult r = run(compare_args({"stationary.yaml"}, out, "--perturb"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+  EXPECT_EQ(entries(out), std::vector<std::string>{"table.md"});  // counts only, no run folders
+  // README.md's sweep table: the default controller arrives from all nine starts, the others from none.
+  EXPECT_EQ(read_text(out / "table.md"),
+            "| scenario | smc | paper-literal | potential-field |\n|---|---|---|---|\n| stationary | 9/9 | 0/9 | 0/9 |\n");
+}
+
+TEST(CompareCommand, NoiseNeedsPerturb) {
+  TempDir tmp;
+  const fs::path out = tmp.path() / "out";
+  const RunResult r = run(compare_args({"stationary.yaml"}, out, "--noise"));
+  EXPECT_EQ(r.exit_code, 2);
+  expect_one_error_line(r);
+  EXPECT_NE(r.err.find("--noise"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--perturb"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(CompareCommand, MissingScenarioFileRunsNothing) {
+  TempDir tmp;
+  const fs::path out = tmp.path() / "out";
+  const RunResult r = run(compare_args({"stationary.yaml", "no_such.yaml"}, out));
+  EXPECT_EQ(r.exit_code, 2);
+  expect_one_error_line(r);
+  EXPECT_NE(r.err.find("no_such.yaml"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out)) << join(entries(out));
 }
 
 }  // namespace

@@ -436,8 +436,10 @@ TEST(SynthCommand, BadArguments) {
       {"--fps 0", {"--fps"}},
       {"--fps -5", {"--fps"}},
       {"--fps 1000", {"--fps"}},
+      {"--fps nan", {"--fps"}},
       {"--format gif", {"--format", "gif"}},
       {"--duration -1", {"--duration"}},
+      {"--duration nan", {"--duration"}},
       {"--controller pid", {"--controller", "pid"}},
   };
   for (const Case& c : cases) {
@@ -639,6 +641,9 @@ TEST(TagsCommand, BadArguments) {
       {"--family tag36h11 --ids 1,,2", {"--ids"}},
       {"--family tag36h11 --ids 0 --size-mm 0", {"--size-mm"}},
       {"--family tag36h11 --ids 0 --dpi 10", {"--dpi"}},
+      {"--family tag36h11 --ids 0 --dpi 3000", {"--dpi"}},
+      {"--family tag36h11 --ids 0 --size-mm nan", {"--size-mm"}},
+      {"--family tag36h11 --ids 0 --size-mm 2001", {"--size-mm"}},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.options);

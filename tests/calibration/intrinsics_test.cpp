@@ -152,6 +152,8 @@ TEST(CalibrateIntrinsics, OpenCvLeftChessboardReproducesOpenCvsTest) {
   // (left_intrinsics.yml), is an ordinary 0.17 px view here, the worst (left08) is 0.25 px, all
   // under the rule's 0.5 px floor; nothing is dropped and the result is OpenCV's test's.
   EXPECT_TRUE(r.dropped.empty()) << ::testing::PrintToString(r.dropped);
+  EXPECT_TRUE(r.dropped_names.empty());
+  EXPECT_TRUE(r.dropped_errors.empty());
   ASSERT_EQ(r.used.size(), 13u);
   ASSERT_EQ(r.view_errors.size(), 13u);
   EXPECT_EQ(r.used[1], "left02.jpg");
@@ -181,6 +183,12 @@ TEST(CalibrateIntrinsics, OpenCvLeftChessboardReproducesOpenCvsTest) {
   const IntrinsicsResult d = calibrate_intrinsics(noisy, size);
   ASSERT_EQ(d.dropped.size(), 1u) << ::testing::PrintToString(d.dropped);
   EXPECT_TRUE(std::regex_match(d.dropped[0], std::regex(R"(left05\.jpg \([0-9]+\.[0-9]{2} px\))"))) << d.dropped[0];
+  // The same, as name and number (report.json): the error is the one the text rounds to 2 decimals.
+  ASSERT_EQ(d.dropped_names.size(), 1u);
+  ASSERT_EQ(d.dropped_errors.size(), 1u);
+  EXPECT_EQ(d.dropped_names[0], "left05.jpg");
+  EXPECT_NEAR(d.dropped_errors[0], std::stod(d.dropped[0].substr(d.dropped[0].find('(') + 1)), 0.005 + 1e-9);
+  EXPECT_GT(d.dropped_errors[0], 0.5);  // above the rule's floor, or it would not have been dropped
   EXPECT_EQ(d.used.size(), 12u);
   EXPECT_EQ(std::find(d.used.begin(), d.used.end(), "left05.jpg"), d.used.end());
   EXPECT_NEAR(d.rms, 0.1963, 0.02);

@@ -447,55 +447,36 @@ TEST(ScenarioErrors, NotANumber) {
   expect_config_error(f3, {"'dt'", "finite"});
 }
 
-TEST(ScenarioErrors, StartInsideAnObstacle) {
+// Robots placed where they cannot be: each case names the key and the problem.
+TEST(ScenarioErrors, PlacementsAreRefusedWithTheirKey) {
+  struct Case {
+    const char* what;
+    std::string body;  // after kArena
+    const char* key;
+    const char* problem;
+  };
+  const std::string start_goal = "robots:\n  - start: {x: 0.5, y: 1.5}\n    goal: ";
+  const std::vector<Case> cases = {
+      {"start inside a box", "obstacles:\n  - {type: box, x: 0.5, y: 1.5, size_x: 0.4, size_y: 0.4}\n" + std::string(kOneRobot),
+       "'robots[0].start'", "overlaps an obstacle"},
+      // Free centre, but the body (radius 0.1 m) reaches into a circle 0.05 m away.
+      {"body reaches into a circle", "obstacles:\n  - {type: circle, x: 0.8, y: 1.5, radius: 0.25}\n" + std::string(kOneRobot),
+       "'robots[0].start'", "overlaps"},
+      {"goal outside the arena", start_goal + "{x: 4.5, y: 1.5}\n", "'robots[0].goal'", "outside the arena"},
+      {"goal inside a circle", "obstacles:\n  - {type: circle, x: 3.5, y: 1.5, radius: 0.2}\n" + std::string(kOneRobot),
+       "'robots[0].goal'", "inside an obstacle"},
+      {"start outside the arena", "robots:\n  - start: {x: -0.5, y: 1.5}\n    goal: {x: 3.5, y: 1.5}\n",
+       "'robots[0].start'", "outside the arena"},
+      {"two robots on one start",
+       "robots:\n  - {name: a, start: {x: 1, y: 1.5}, goal: {x: 3.5, y: 1.5}}\n"
+       "  - {name: b, start: {x: 1.1, y: 1.5}, goal: {x: 3.5, y: 2.5}}\n",
+       "'robots[1].start'", "overlaps the start of a"},
+  };
   TempDir tmp;
-  const fs::path f = tmp.write("s.yaml", std::string(kArena) +
-                                             "obstacles:\n"
-                                             "  - {type: box, x: 0.5, y: 1.5, size_x: 0.4, size_y: 0.4}\n" +
-                                             kOneRobot);
-  expect_config_error(f, {"'robots[0].start'", "overlaps an obstacle"});
-  // Free centre, but the body (radius 0.1 m) reaches into a circle 0.05 m away.
-  const fs::path f2 = tmp.write("s2.yaml", std::string(kArena) +
-                                               "obstacles:\n"
-                                               "  - {type: circle, x: 0.8, y: 1.5, radius: 0.25}\n" +
-                                               kOneRobot);
-  expect_config_error(f2, {"'robots[0].start'", "overlaps"});
-}
-
-TEST(ScenarioErrors, GoalOutsideTheArena) {
-  TempDir tmp;
-  const fs::path f = tmp.write("s.yaml", std::string(kArena) +
-                                             "robots:\n"
-                                             "  - start: {x: 0.5, y: 1.5}\n"
-                                             "    goal: {x: 4.5, y: 1.5}\n");
-  expect_config_error(f, {"'robots[0].goal'", "outside the arena"});
-}
-
-TEST(ScenarioErrors, GoalInsideAnObstacle) {
-  TempDir tmp;
-  const fs::path f = tmp.write("s.yaml", std::string(kArena) +
-                                             "obstacles:\n"
-                                             "  - {type: circle, x: 3.5, y: 1.5, radius: 0.2}\n" +
-                                             kOneRobot);
-  expect_config_error(f, {"'robots[0].goal'", "inside an obstacle"});
-}
-
-TEST(ScenarioErrors, StartOutsideTheArena) {
-  TempDir tmp;
-  const fs::path f = tmp.write("s.yaml", std::string(kArena) +
-                                             "robots:\n"
-                                             "  - start: {x: -0.5, y: 1.5}\n"
-                                             "    goal: {x: 3.5, y: 1.5}\n");
-  expect_config_error(f, {"'robots[0].start'", "outside the arena"});
-}
-
-TEST(ScenarioErrors, TwoRobotsOnTheSameStart) {
-  TempDir tmp;
-  const fs::path f = tmp.write("s.yaml", std::string(kArena) +
-                                             "robots:\n"
-                                             "  - {name: a, start: {x: 1, y: 1.5}, goal: {x: 3.5, y: 1.5}}\n"
-                                             "  - {name: b, start: {x: 1.1, y: 1.5}, goal: {x: 3.5, y: 2.5}}\n");
-  expect_config_error(f, {"'robots[1].start'", "overlaps the start of a"});
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.what);
+    expect_config_error(tmp.write("s.yaml", std::string(kArena) + c.body), {c.key, c.problem});
+  }
 }
 
 TEST(ScenarioErrors, MissingMapImage) {

@@ -83,15 +83,33 @@ TEST(Simulation, SameSeedSameRunOtherSeedOtherRun) {
 }
 
 TEST(Simulation, MovingObstacleIsSensedWhereItIsNow) {
-  // A disc that crosses the robot's path; the robot must log a finite range to it at some tick.
+  // A disc that crosses the robot's path in an arena without walls, so that nothing else is ever
+  // in range: every finite reading must come from the disc where it is at that tick, never
+  // nearer than its true surface distance, and it must be seen while it is close.
   Scenario s = base();
+  s.world.arena.walls = false;
   MovingObstacle m;
   m.shape = Circle{{0, 0}, 0.15};
   m.path = {{2.0, 3.8}, {2.0, 0.2}};
   m.speed = 0.2;
   s.world.moving.push_back(m);
-  bool saw = false;
-  const SimResult r = Simulation(s).run([&](const TickRecord& rec) { saw |= std::isfinite(rec.trace.min_range); });
-  EXPECT_TRUE(saw);
+  const double max_range = s.sensor.max_range;
+  int seen = 0, seen_while_far = 0, nearer_than_true = 0, missed_while_close = 0;
+  const SimResult r = Simulation(s).run([&](const TickRecord& rec) {
+    const double d = (rec.pose.position() - position_at(m, rec.t)).norm() - 0.15;  // true surface distance
+    const double range = rec.trace.min_range;
+    if (std::isfinite(range)) {
+      ++seen;
+      seen_while_far += d > max_range;
+      nearer_than_true += range < d - 1e-9;
+    } else {
+      // Within 0.3 m the disc (0.3 m wide) spans more than the 22.5 degrees between two of the 16 rays.
+      missed_while_close += d < 0.3;
+    }
+  });
+  EXPECT_GT(seen, 0);
+  EXPECT_EQ(seen_while_far, 0);
+  EXPECT_EQ(nearer_than_true, 0);
+  EXPECT_EQ(missed_while_close, 0);
   EXPECT_FALSE(r.any_collision());
 }

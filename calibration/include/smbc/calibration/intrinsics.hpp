@@ -62,6 +62,8 @@ struct IntrinsicsResult {
   std::vector<std::string> used;     // view names, in order
   std::vector<double> view_errors;   // px, per used view
   std::vector<std::string> dropped;  // with their errors, e.g. "left02.jpg (1.22 px)"
+  std::vector<std::string> dropped_names;  // the same views' names, in the order dropped ...
+  std::vector<double> dropped_errors;      // ... and their errors (px) when dropped, unrounded (for report.json)
   double std_fx = 0, std_fy = 0, std_cx = 0, std_cy = 0;  // px, 1-sigma
   std::vector<double> std_distortion;
 };

@@ -20,6 +20,7 @@
 #include "smbc/control/motion_controller.hpp"
 #include "smbc/control/obstacle_avoidance.hpp"
 #include "smbc/control/velocity_profile.hpp"
+#include "smbc/core/names.hpp"
 
 namespace smbc::control {
 
@@ -29,8 +30,14 @@ enum class ControllerKind {
   PotentialField,  // the summed-field baseline
 };
 
-std::optional<ControllerKind> parse_controller_kind(std::string_view name);
-std::string_view to_string(ControllerKind kind);
+// The names of scenario files, robots.yaml, logs and --controller.
+inline constexpr core::Names<ControllerKind, 3> kControllerKindNames({{{ControllerKind::Smc, "smc"},
+                                                                     {ControllerKind::PaperLiteral, "paper-literal"},
+                                                                     {ControllerKind::PotentialField, "potential-field"}}});
+inline std::optional<ControllerKind> parse_controller_kind(std::string_view name) {
+  return kControllerKindNames.parse(name);
+}
+inline std::string_view to_string(ControllerKind kind) { return kControllerKindNames.name(kind); }
 
 struct ControllerParams {
   ControllerKind kind = ControllerKind::Smc;

@@ -6,7 +6,8 @@
 // what() reads, depending on what is known:
 //   "FILE: key 'KEY': PROBLEM"   a key of a file
 //   "FILE: PROBLEM"              a file as a whole
-//   "argument ARG: PROBLEM"      a command-line argument (ARG with its dashes, e.g. --size)
+//   "ARG: PROBLEM"               a command-line argument (ARG with its dashes, e.g. --size), as CLI11
+//                                words its own parse errors
 //   "KEY: PROBLEM"               a quantity of a parameter struct, before a reader locates it
 #pragma once
 

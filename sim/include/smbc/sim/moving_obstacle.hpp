@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "smbc/sim/geometry.hpp"
+#include "smbc/core/names.hpp"
 
 namespace smbc::sim {
 
@@ -17,6 +18,7 @@ struct MovingObstacle {
   std::vector<Vec2> path;  // >= 2 waypoints, m
   double speed = 0.2;      // m/s, >= 0
   enum class Mode { Loop, BackAndForth } mode = Mode::BackAndForth;
+  static constexpr core::Names<Mode, 2> kModeNames{{{{Mode::Loop, "loop"}, {Mode::BackAndForth, "back-and-forth"}}}};
   double start_time = 0.0;  // s, waits at path[0] before this
 };
 
