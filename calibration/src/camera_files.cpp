@@ -61,7 +61,8 @@ Intrinsics make_intrinsics(const fs::path& file, int width, int height, const st
     fail(file, km, "must have the form [fx 0 cx; 0 fy cy; 0 0 1]");
   }
   for (std::size_t i = 0; i < dist.size(); ++i) {
-    if (!std::isfinite(dist[i])) fail(file, dist_key, "coefficient " + std::to_string(i) + " must be finite, got " + core::format_number(dist[i]));
+    if (!std::isfinite(dist[i]))
+      fail(file, dist_key, "coefficient " + std::to_string(i) + " must be finite, got " + core::format_number(dist[i]));
   }
   Intrinsics k;
   k.width = width;
@@ -112,7 +113,8 @@ cv::Mat cv_matrix(const cv::FileStorage& fs, const fs::path& file, const char* k
   m.convertTo(d, CV_64F);
   for (int r = 0; r < d.rows; ++r) {
     for (int c = 0; c < d.cols; ++c) {
-      if (!std::isfinite(d.at<double>(r, c))) fail(file, key, "must be finite, got " + core::format_number(d.at<double>(r, c)));
+      if (!std::isfinite(d.at<double>(r, c)))
+        fail(file, key, "must be finite, got " + core::format_number(d.at<double>(r, c)));
     }
   }
   return d;
@@ -170,9 +172,11 @@ CalibrationFile load_calibration_yaml(const fs::path& file) {
     for (int c = 0; c < 3; ++c) R(r, c) = Rm.at<double>(r, c);
   }
   const double orth = (R.transpose() * R - Eigen::Matrix3d::Identity()).norm();
-  if (orth > 1e-6) fail(file, "camera_from_world_rotation", "must be a rotation matrix: |R^T R - I| = " + core::format_number(orth));
+  if (orth > 1e-6)
+    fail(file, "camera_from_world_rotation", "must be a rotation matrix: |R^T R - I| = " + core::format_number(orth));
   if (R.determinant() < 0.0) {
-    fail(file, "camera_from_world_rotation", "must be a rotation matrix: determinant is " + core::format_number(R.determinant()) + ", not +1");
+    fail(file, "camera_from_world_rotation",
+         "must be a rotation matrix: determinant is " + core::format_number(R.determinant()) + ", not +1");
   }
 
   const cv::Mat tm = cv_matrix(store, file, "camera_from_world_translation", "3x1");
@@ -270,7 +274,8 @@ std::vector<double> ros_matrix(core::MapReader& root, const char* key, int rows,
     m.fail("data", "must have " + std::to_string(rows * cols) + " numbers, got " + std::to_string(data.size()));
   std::vector<double> v;
   v.reserve(data.size());
-  for (std::size_t i = 0; i < data.size(); ++i) v.push_back(core::as_number(data[i], root.file(), core::index_key(m.key_path("data"), i)));
+  for (std::size_t i = 0; i < data.size(); ++i)
+    v.push_back(core::as_number(data[i], root.file(), core::index_key(m.key_path("data"), i)));
   return v;
 }
 
@@ -292,7 +297,8 @@ Intrinsics load_camera_info(const fs::path& file) {
   const YAML::Node dn = root.node("distortion_coefficients");
   if (dn.IsMap() && dn["cols"] && dn["cols"].IsScalar() && dn["cols"].Scalar() != std::to_string(n)) {
     root.fail("distortion_coefficients", "distortion_model '" + std::string(kRosDistortionModelNames.name(model)) +
-                                             "' needs " + std::to_string(n) + " coefficients, got cols: " + dn["cols"].Scalar());
+                                             "' needs " + std::to_string(n) +
+                                             " coefficients, got cols: " + dn["cols"].Scalar());
   }
   const std::vector<double> dist = ros_matrix(root, "distortion_coefficients", 1, n);
   // Written as I and [K | 0] for a monocular camera; not needed to undistort.
@@ -318,8 +324,7 @@ void save_camera_info(const Intrinsics& k, const fs::path& file, const std::stri
   out << YAML::Key << "image_height" << YAML::Value << k.height;
   out << YAML::Key << "camera_name" << YAML::Value << camera_name;
   matrix(out, "camera_matrix", 3, 3, {k.fx, 0.0, k.cx, 0.0, k.fy, k.cy, 0.0, 0.0, 1.0});
-  out << YAML::Key << "distortion_model" << YAML::Value
-      << std::string(kRosDistortionModelNames.name(k.model));
+  out << YAML::Key << "distortion_model" << YAML::Value << std::string(kRosDistortionModelNames.name(k.model));
   matrix(out, "distortion_coefficients", 1, static_cast<int>(k.distortion.size()), k.distortion);
   matrix(out, "rectification_matrix", 3, 3, {1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0});
   matrix(out, "projection_matrix", 3, 4, {k.fx, 0.0, k.cx, 0.0, 0.0, k.fy, k.cy, 0.0, 0.0, 0.0, 1.0, 0.0});

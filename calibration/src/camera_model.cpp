@@ -54,7 +54,8 @@ void check_distortion(DistortionModel model, const std::vector<double>& d) {
                               std::to_string(d.size()));
   }
   for (std::size_t i = 0; i < d.size(); ++i) {
-    if (!std::isfinite(d[i])) invalid("distortion", "coefficient " + std::to_string(i) + " must be finite, got " + core::format_number(d[i]));
+    if (!std::isfinite(d[i]))
+      invalid("distortion", "coefficient " + std::to_string(i) + " must be finite, got " + core::format_number(d[i]));
   }
 }
 
@@ -148,8 +149,9 @@ void check_pose(const Eigen::Isometry3d& T) {
   const Eigen::Matrix3d R = T.linear();
   const double err = (R.transpose() * R - Eigen::Matrix3d::Identity()).norm();
   if (err > 1e-6 || R.determinant() < 0.0) {
-    throw core::InputError::quantity("camera_from_world", "rotation must be orthonormal with determinant +1 (|R^T R - I| = " +
-                                core::format_number(err) + ", det = " + core::format_number(R.determinant()) + ")");
+    throw core::InputError::quantity(
+        "camera_from_world", "rotation must be orthonormal with determinant +1 (|R^T R - I| = " +
+                                 core::format_number(err) + ", det = " + core::format_number(R.determinant()) + ")");
   }
 }
 
@@ -184,7 +186,8 @@ CameraModel::CameraModel(const Intrinsics& k, const Eigen::Isometry3d& camera_fr
 }
 
 CameraModel CameraModel::from_rig(const OverheadRig& rig) {
-  if (!std::isfinite(rig.height) || rig.height <= 0.0) invalid("height", "must be positive, got " + core::format_number(rig.height));
+  if (!std::isfinite(rig.height) || rig.height <= 0.0)
+    invalid("height", "must be positive, got " + core::format_number(rig.height));
   if (!std::isfinite(rig.tilt) || rig.tilt < 0.0 || rig.tilt >= std::numbers::pi / 2.0) {
     invalid("tilt_deg", "must be in [0, 90), got " + core::format_number(deg(rig.tilt)));
   }

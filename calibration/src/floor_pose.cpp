@@ -53,7 +53,8 @@ std::vector<FloorCorrespondence> load_point_pairs(const fs::path& path) {
     core::MapReader r(pts[i], core::index_key("points", i), file);
     const YAML::Node px = r.node("pixel"), fl = r.node("floor");
     if (!px.IsSequence() || px.size() != 2) r.fail("pixel", "must be [u, v] in pixels");
-    if (!fl.IsSequence() || (fl.size() != 2 && fl.size() != 3)) r.fail("floor", "must be [x, y] or [x, y, z] in metres");
+    if (!fl.IsSequence() || (fl.size() != 2 && fl.size() != 3))
+      r.fail("floor", "must be [x, y] or [x, y, z] in metres");
     r.done();
     const std::string pk = r.key_path("pixel"), fk = r.key_path("floor");
     FloorCorrespondence c;

@@ -25,7 +25,8 @@ TagDetector::TagDetector(const TagDetectorParams& p) : impl_(std::make_unique<Im
   }
   if (!(p.quad_decimate >= 1.0)) throw core::InputError::quantity("detector.quad_decimate", "must be at least 1");
   if (p.threads < 1) throw core::InputError::quantity("detector.threads", "must be at least 1");
-  if (p.max_hamming < 0 || p.max_hamming > 2) throw core::InputError::quantity("detector.max_hamming", "must be 0, 1 or 2");
+  if (p.max_hamming < 0 || p.max_hamming > 2)
+    throw core::InputError::quantity("detector.max_hamming", "must be 0, 1 or 2");
   impl_->detector = apriltag_detector_create();
   apriltag_detector_add_family_bits(impl_->detector, impl_->family.get(), p.max_hamming);
   impl_->detector->quad_decimate = static_cast<float>(p.quad_decimate);

@@ -58,7 +58,8 @@ void make_output_dir(const std::filesystem::path& dir, const std::string& argume
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec || !std::filesystem::is_directory(dir))
-    fail_argument(argument, "cannot create folder '" + dir.string() + "': " + (ec ? ec.message() : std::string("not a folder")));
+    fail_argument(argument,
+                  "cannot create folder '" + dir.string() + "': " + (ec ? ec.message() : std::string("not a folder")));
   if (::access(dir.c_str(), W_OK) != 0) fail_argument(argument, "folder '" + dir.string() + "' is not writable");
 }
 

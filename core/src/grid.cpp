@@ -45,13 +45,14 @@ void validate(const OccupancyGrid& grid) {
     throw InputError::quantity("grid.resolution", "must be a positive number, got " + std::to_string(grid.resolution));
   if (!std::isfinite(grid.origin_x) || !std::isfinite(grid.origin_y))
     throw InputError::quantity("grid.origin", "must be finite");
-  if (grid.width < 0) throw InputError::quantity("grid.width", "must not be negative, got " + std::to_string(grid.width));
+  if (grid.width < 0)
+    throw InputError::quantity("grid.width", "must not be negative, got " + std::to_string(grid.width));
   if (grid.height < 0)
     throw InputError::quantity("grid.height", "must not be negative, got " + std::to_string(grid.height));
   const std::size_t expected = static_cast<std::size_t>(grid.width) * static_cast<std::size_t>(grid.height);
   if (grid.cells.size() != expected)
-    throw InputError::quantity("grid.cells", "must hold width * height = " + std::to_string(expected) +
-                                " cells, got " + std::to_string(grid.cells.size()));
+    throw InputError::quantity("grid.cells", "must hold width * height = " + std::to_string(expected) + " cells, got " +
+                                                 std::to_string(grid.cells.size()));
 }
 
 std::optional<RayInterval> clip_ray_to_box(Vec2 box_min, Vec2 box_max, Vec2 origin, Vec2 dir, double max_range) {

@@ -30,8 +30,10 @@ void Progress::update(std::size_t done) {
   last_ = now;
   drawn_ = true;
   const double elapsed = std::chrono::duration<double>(now - start_).count();
-  const double left = done > 0 ? elapsed * static_cast<double>(total_ - std::min(done, total_)) / static_cast<double>(done) : -1.0;
-  const int percent = total_ > 0 ? static_cast<int>(100.0 * static_cast<double>(done) / static_cast<double>(total_)) : 100;
+  const double left =
+      done > 0 ? elapsed * static_cast<double>(total_ - std::min(done, total_)) / static_cast<double>(done) : -1.0;
+  const int percent =
+      total_ > 0 ? static_cast<int>(100.0 * static_cast<double>(done) / static_cast<double>(total_)) : 100;
   std::fprintf(stderr, "\r\033[K%s: %zu/%zu %s (%d %%), %s left", label_.c_str(), done, total_, unit_.c_str(), percent,
                format_duration(left).c_str());
   std::fflush(stderr);

@@ -96,19 +96,21 @@ void validate(const Shape& shape) {
                  [](const Circle& c) {
                    if (!c.center.allFinite()) throw core::InputError::quantity("circle.center", "must be finite");
                    if (!std::isfinite(c.radius) || c.radius <= 0.0)
-                     throw core::InputError::quantity("circle.radius", "must be positive, got " + core::format_number(c.radius));
+                     throw core::InputError::quantity("circle.radius",
+                                                      "must be positive, got " + core::format_number(c.radius));
                  },
                  [](const Box& b) {
                    if (!b.center.allFinite()) throw core::InputError::quantity("box.center", "must be finite");
                    if (!b.size.allFinite() || b.size.x() <= 0.0 || b.size.y() <= 0.0)
-                     throw core::InputError::quantity("box.size", "must be positive, got [" + core::format_number(b.size.x()) + ", " +
-                                                 core::format_number(b.size.y()) + "]");
+                     throw core::InputError::quantity("box.size", "must be positive, got [" +
+                                                                      core::format_number(b.size.x()) + ", " +
+                                                                      core::format_number(b.size.y()) + "]");
                    if (!std::isfinite(b.yaw)) throw core::InputError::quantity("box.yaw", "must be finite");
                  },
                  [](const Polygon& p) {
                    if (p.points.size() < 3)
-                     throw core::InputError::quantity("polygon.points", "must have at least 3 points, got " +
-                                                 std::to_string(p.points.size()));
+                     throw core::InputError::quantity(
+                         "polygon.points", "must have at least 3 points, got " + std::to_string(p.points.size()));
                    for (const auto& q : p.points)
                      if (!q.allFinite()) throw core::InputError::quantity("polygon.points", "must be finite");
                  },
@@ -146,7 +148,7 @@ std::optional<double> cast_ray(const Shape& shape, Vec2 origin, Vec2 unit_dir, d
                         [&](const Box& b) -> std::optional<double> {
                           const Vec2 half = 0.5 * b.size;
                           const auto clip = core::clip_ray_to_box(-half, half, to_box_frame(b, origin - b.center),
-                                                                     to_box_frame(b, unit_dir), max_range);
+                                                                  to_box_frame(b, unit_dir), max_range);
                           if (!clip) return std::nullopt;
                           return clip->t_enter;
                         },

@@ -93,8 +93,7 @@ core::OccupancyGrid load_ros_map(const fs::path& yaml_file) {
     }
   }
   if (image.empty()) r.fail("image", "cannot read image '" + image_path.string() + "'");
-  if (image.depth() != CV_8U)
-    r.fail("image", "image '" + image_path.string() + "' must have 8 bits per channel");
+  if (image.depth() != CV_8U) r.fail("image", "image '" + image_path.string() + "' must have 8 bits per channel");
   const int channels = image.channels();
   const int colour_channels = channels == 4 ? 3 : channels == 2 ? 1 : channels;
 

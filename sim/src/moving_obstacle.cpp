@@ -72,14 +72,16 @@ State state_at(const MovingObstacle& ob, double t) {
 
 void validate(const MovingObstacle& ob) {
   if (ob.path.size() < 2)
-    throw core::InputError::quantity("moving_obstacle.path", "must have at least 2 waypoints, got " +
-                                std::to_string(ob.path.size()));
+    throw core::InputError::quantity("moving_obstacle.path",
+                                     "must have at least 2 waypoints, got " + std::to_string(ob.path.size()));
   for (const auto& p : ob.path)
     if (!p.allFinite()) throw core::InputError::quantity("moving_obstacle.path", "waypoints must be finite");
   if (!std::isfinite(ob.speed) || ob.speed < 0.0)
-    throw core::InputError::quantity("moving_obstacle.speed", "must be a non-negative number, got " + core::format_number(ob.speed));
+    throw core::InputError::quantity("moving_obstacle.speed",
+                                     "must be a non-negative number, got " + core::format_number(ob.speed));
   if (!std::isfinite(ob.start_time))
-    throw core::InputError::quantity("moving_obstacle.start_time", "must be finite, got " + core::format_number(ob.start_time));
+    throw core::InputError::quantity("moving_obstacle.start_time",
+                                     "must be finite, got " + core::format_number(ob.start_time));
   try {
     validate(ob.shape);
   } catch (const core::InputError& e) {

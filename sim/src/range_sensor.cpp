@@ -22,7 +22,8 @@ void validate(const RangeSensorParams& p) {
     bad("sensor.max_range", "must be positive, got " + core::format_number(p.max_range));
   if (!std::isfinite(p.noise_std) || p.noise_std < 0.0)
     bad("sensor.noise_std", "must not be negative, got " + core::format_number(p.noise_std));
-  if (!(p.dropout >= 0.0 && p.dropout <= 1.0)) bad("sensor.dropout", "must be in [0, 1], got " + core::format_number(p.dropout));
+  if (!(p.dropout >= 0.0 && p.dropout <= 1.0))
+    bad("sensor.dropout", "must be in [0, 1], got " + core::format_number(p.dropout));
 }
 
 std::vector<control::RangeReading> sense(const WorldSnapshot& world, const control::Pose2& pose,

@@ -47,7 +47,9 @@ struct Item {
 }  // namespace
 
 void validate(const RenderParams& p) {
-  auto bad = [](const std::string& key, const std::string& what) { throw core::InputError::quantity("render." + key, what); };
+  auto bad = [](const std::string& key, const std::string& what) {
+    throw core::InputError::quantity("render." + key, what);
+  };
   if (p.supersample < 1 || p.supersample > 4) bad("supersample", "must be 1..4, got " + std::to_string(p.supersample));
   if (!(p.grid_spacing >= 0.0) || !std::isfinite(p.grid_spacing)) bad("grid_spacing", "must be a non-negative number");
   if (!(p.light_gradient >= 0.0 && p.light_gradient < 1.0)) bad("light_gradient", "must be in [0, 1)");
@@ -102,16 +104,18 @@ std::array<Vector3d, 4> tag_corners(const RobotState& robot) {
 
 void validate_tag_fits(const RobotLook& look, double body_radius, const std::string& what) {
   const calibration::TagImage t = calibration::tag_image(look.tag.family, look.tag.id);
-  if (!(look.tag.size > 0.0) || !std::isfinite(look.tag.size)) throw core::InputError::quantity(what + ".size", "must be positive");
+  if (!(look.tag.size > 0.0) || !std::isfinite(look.tag.size))
+    throw core::InputError::quantity(what + ".size", "must be positive");
   const double cell = look.tag.size / t.width_at_border;
   const double half_diagonal = (t.total_width + 2) * cell / 2.0 * std::numbers::sqrt2;  // with the quiet border
   if (half_diagonal + look.tag.offset.norm() > body_radius + 1e-12)
-    throw core::InputError::quantity(what, "a " + std::to_string(look.tag.size) + " m " + look.tag.family +
-                                " tag with its quiet border does not fit on a robot of radius " +
-                                std::to_string(body_radius) + " m (largest: " +
-                                std::to_string((body_radius - look.tag.offset.norm()) / std::numbers::sqrt2 * 2.0 /
-                                               (t.total_width + 2) * t.width_at_border) +
-                                " m)");
+    throw core::InputError::quantity(
+        what, "a " + std::to_string(look.tag.size) + " m " + look.tag.family +
+                  " tag with its quiet border does not fit on a robot of radius " + std::to_string(body_radius) +
+                  " m (largest: " +
+                  std::to_string((body_radius - look.tag.offset.norm()) / std::numbers::sqrt2 * 2.0 /
+                                 (t.total_width + 2) * t.width_at_border) +
+                  " m)");
 }
 
 Renderer::Renderer(const calibration::CameraModel& camera, const RenderParams& params)
@@ -144,7 +148,8 @@ Renderer::Renderer(const calibration::CameraModel& camera, const RenderParams& p
         my.at<float>(y, x) = static_cast<float>(u.y());
       }
     }
-    if (umin > umax) throw core::InputError::quantity("render", "the camera's lens maps no pixel to a ray in front of it");
+    if (umin > umax)
+      throw core::InputError::quantity("render", "the camera's lens maps no pixel to a ray in front of it");
     canvas_origin_ = {std::floor(umin) - 2.0, std::floor(vmin) - 2.0};
     ideal_size_ = {static_cast<int>(std::ceil(umax) - canvas_origin_.x) + 3,
                    static_cast<int>(std::ceil(vmax) - canvas_origin_.y) + 3};

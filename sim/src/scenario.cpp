@@ -241,7 +241,8 @@ std::string robots_yaml(const Scenario& sc) {
 namespace {
 
 // One entry of a scenario's robots (simulated: with start and noise) or of robots.yaml (without).
-RobotSpec read_robot_spec(core::MapReader& r, const control::RobotConfig& robot_defaults, std::size_t i, bool simulated) {
+RobotSpec read_robot_spec(core::MapReader& r, const control::RobotConfig& robot_defaults, std::size_t i,
+                          bool simulated) {
   const std::string& file = r.file();
   RobotSpec spec;
   spec.name = r.string("name", "robot" + std::to_string(i));
@@ -347,7 +348,8 @@ Scenario load_scenario(const std::filesystem::path& path) {
     if (YAML::Node b = r.optional_node("bearings_deg")) {
       if (!b.IsSequence() || b.size() == 0) r.fail("bearings_deg", "must be a non-empty list of angles in degrees");
       for (std::size_t i = 0; i < b.size(); ++i)
-        s.sensor.bearings.push_back(core::deg_to_rad(core::as_number(b[i], file, index_key(r.key_path("bearings_deg"), i))));
+        s.sensor.bearings.push_back(
+            core::deg_to_rad(core::as_number(b[i], file, index_key(r.key_path("bearings_deg"), i))));
     }
     s.sensor.max_range = r.positive("max_range", s.sensor.max_range);
     s.sensor.noise_std = r.non_negative("noise_std", s.sensor.noise_std);
@@ -375,8 +377,8 @@ Scenario load_scenario(const std::filesystem::path& path) {
       rig.distortion.assign(n, 0.0);
       if (YAML::Node d = r.optional_node("distortion")) {
         if (!d.IsSequence() || d.size() != n)
-          r.fail("distortion", "the " + std::string(calibration::kDistortionModelNames.name(rig.model)) + " model takes " +
-                                   std::to_string(n) + " coefficients");
+          r.fail("distortion", "the " + std::string(calibration::kDistortionModelNames.name(rig.model)) +
+                                   " model takes " + std::to_string(n) + " coefficients");
         for (std::size_t k = 0; k < n; ++k)
           rig.distortion[k] = core::as_number(d[k], file, index_key(r.key_path("distortion"), k));
       }
@@ -489,8 +491,9 @@ void validate_scenario(const Scenario& s) {
     if (!inside_arena(r.goal, 0.0)) fail_at(s, r.goal_from, "outside the arena");
     const double c0 = clearance(s.world, 0.0, r.start.position());
     if (c0 < r.config.body_radius)
-      fail_at(s, r.start_from, "the robot's body (radius " + std::to_string(r.config.body_radius) +
-                                  " m) overlaps an obstacle or wall (clearance " + std::to_string(c0) + " m)");
+      fail_at(s, r.start_from,
+              "the robot's body (radius " + std::to_string(r.config.body_radius) +
+                  " m) overlaps an obstacle or wall (clearance " + std::to_string(c0) + " m)");
     if (clearance(s.world, 0.0, r.goal) <= 0.0) fail_at(s, r.goal_from, "inside an obstacle");
     for (std::size_t j = 0; j < i; ++j) {
       const RobotSpec& o = s.robots[j];

@@ -13,16 +13,16 @@ namespace smbc::sim {
 namespace {
 
 constexpr int kFont = cv::FONT_HERSHEY_SIMPLEX;
-constexpr double kTickScale = 0.5;  // tick labels: digits 12 px high, so that they stay legible when printed small
+constexpr double kTickScale = 0.5;    // tick labels: digits 12 px high, so that they stay legible when printed small
 constexpr double kLabelScale = 0.55;  // axis labels
 constexpr double kCaptionScale = 0.45;
-constexpr int kTick = 5;  // px, ticks point out of the arena so that they cover nothing in it
+constexpr int kTick = 5;      // px, ticks point out of the arena so that they cover nothing in it
 constexpr int kLabelGap = 3;  // px between a tick and its label
-constexpr int kTop = 34;  // px over the arena, for the scale bar and its length
-constexpr int kEdge = 6;  // px of white round the outermost text
-constexpr int kBarGap = 28;  // px from the arena to the colour bar: clear of the last x tick label
+constexpr int kTop = 34;      // px over the arena, for the scale bar and its length
+constexpr int kEdge = 6;      // px of white round the outermost text
+constexpr int kBarGap = 28;   // px from the arena to the colour bar: clear of the last x tick label
 constexpr int kBarWidth = 14;
-constexpr int kBarMinHeight = 110;  // px, room for its label along it when the arena is short
+constexpr int kBarMinHeight = 110;     // px, room for its label along it when the arena is short
 constexpr double kXLabelSpacing = 56;  // px at least between x ticks, so that labels such as "-0.15" do not touch
 constexpr double kYLabelSpacing = 25;  // px between y ticks: the labels only need their height
 constexpr int kMostTicks = 10;

@@ -31,9 +31,11 @@ Aabb shifted(Aabb box, const Vec2& offset) { return {box.min + offset, box.max +
 void validate(const World& world) {
   const Arena& a = world.arena;
   if (!std::isfinite(a.xmin) || !std::isfinite(a.xmax) || !(a.xmin < a.xmax))
-    throw core::InputError::quantity("arena", "xmin must be less than xmax, got " + core::format_number(a.xmin) + " and " + core::format_number(a.xmax));
+    throw core::InputError::quantity("arena", "xmin must be less than xmax, got " + core::format_number(a.xmin) +
+                                                  " and " + core::format_number(a.xmax));
   if (!std::isfinite(a.ymin) || !std::isfinite(a.ymax) || !(a.ymin < a.ymax))
-    throw core::InputError::quantity("arena", "ymin must be less than ymax, got " + core::format_number(a.ymin) + " and " + core::format_number(a.ymax));
+    throw core::InputError::quantity("arena", "ymin must be less than ymax, got " + core::format_number(a.ymin) +
+                                                  " and " + core::format_number(a.ymax));
   for (std::size_t i = 0; i < world.obstacles.size(); ++i)
     with_prefix("obstacles[" + std::to_string(i) + "].", [&] { validate(world.obstacles[i]); });
   for (std::size_t i = 0; i < world.moving.size(); ++i)
@@ -54,7 +56,8 @@ WorldSnapshot::WorldSnapshot(const World& world, double t, std::span<const Circl
 
 std::optional<double> WorldSnapshot::cast_ray(Vec2 origin, double angle, double max_range) const {
   if (std::isnan(max_range) || max_range < 0.0)
-    throw core::InputError::quantity("cast_ray", "max_range must not be negative, got " + core::format_number(max_range));
+    throw core::InputError::quantity("cast_ray",
+                                     "max_range must not be negative, got " + core::format_number(max_range));
   if (!origin.allFinite() || !std::isfinite(angle))
     throw core::InputError::quantity("cast_ray", "origin and angle must be finite");
   const Vec2 dir(std::cos(angle), std::sin(angle));

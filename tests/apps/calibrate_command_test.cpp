@@ -391,10 +391,10 @@ TEST_F(CalibrateIntrinsics, VideoOfTheViewsWithAProgressLineOnATerminal) {
   // On a terminal, with --every 2 (frames 0, 2, ..., 12 used), the progress line counts all 13 frames.
   const fs::path out2 = d.path() / "out2.yaml";
   int code = -1;
-  const std::optional<std::string> terminal = run_on_a_terminal(
-      {"calibrate", "intrinsics", "--video", video.string(), "--every", "2", "--board", "chessboard:9x6:1.0", "--out",
-       out2.string()},
-      code);
+  const std::optional<std::string> terminal =
+      run_on_a_terminal({"calibrate", "intrinsics", "--video", video.string(), "--every", "2", "--board",
+                         "chessboard:9x6:1.0", "--out", out2.string()},
+                        code);
   if (!terminal) GTEST_SKIP() << "no pseudo-terminal (forkpty failed): the progress line is not checked";
   const std::string& tty = *terminal;
   ASSERT_EQ(code, 0) << tty;

@@ -474,7 +474,8 @@ TEST(SimCommand, PotentialFieldStallsInTheTrap) {
 // ---------------------------------------------------------------------------------------------
 // (g) smbc compare: the table, the run folders, the sweep, and its arguments.
 
-std::string compare_args(const std::vector<std::string>& scenarios, const fs::path& out, const std::string& extra = "") {
+std::string compare_args(const std::vector<std::string>& scenarios, const fs::path& out,
+                         const std::string& extra = "") {
   std::string args = "compare";
   for (const auto& s : scenarios) args += " " + quote((kScenarios / s).string());
   return args + " --out " + quote(out.string()) + (extra.empty() ? "" : " " + extra);
@@ -494,7 +495,8 @@ TEST(CompareCommand, WritesTheTableAndOneRunFolderEach) {
     EXPECT_EQ(read_csv(out / run_dir / "log.csv").header, kHeader);
   }
   const std::string table = read_text(out / "table.md");
-  EXPECT_EQ(table.rfind("| scenario | smc | paper-literal | potential-field |\n|---|---|---|---|\n| stationary | reached, ", 0),
+  EXPECT_EQ(table.rfind(
+                "| scenario | smc | paper-literal | potential-field |\n|---|---|---|---|\n| stationary | reached, ", 0),
             0u)
       << table;
   // stdout: one line per run, then the table.
@@ -510,8 +512,9 @@ TEST(CompareCommand, PerturbCountsArrivalsOverNineStarts) {
   EXPECT_EQ(r.err, "");
   EXPECT_EQ(entries(out), std::vector<std::string>{"table.md"});  // counts only, no run folders
   // README.md's sweep table: the default controller arrives from all nine starts, the others from none.
-  EXPECT_EQ(read_text(out / "table.md"),
-            "| scenario | smc | paper-literal | potential-field |\n|---|---|---|---|\n| stationary | 9/9 | 0/9 | 0/9 |\n");
+  EXPECT_EQ(
+      read_text(out / "table.md"),
+      "| scenario | smc | paper-literal | potential-field |\n|---|---|---|---|\n| stationary | 9/9 | 0/9 | 0/9 |\n");
 }
 
 TEST(CompareCommand, NoiseNeedsPerturb) {

@@ -253,8 +253,9 @@ TEST_F(CameraFiles, LoadErrorsNameTheFileAndTheKey) {
   EXPECT_EQ(input_error_of([&] { load_camera_yaml(missing); }), missing.string() + ": cannot read calibration file");
   EXPECT_EQ(input_error_of([&] { load_camera_yaml(dir_); }), dir_.string() + ": cannot read calibration file");
   const fs::path garbage = write("garbage.yaml", "%YAML:1.0\n---\ncamera_matrix: [ 1, 2\n");
-  EXPECT_NE(input_error_of([&] { load_camera_yaml(garbage); }).find(garbage.string() + ": cannot parse calibration file"),
-            std::string::npos);
+  EXPECT_NE(
+      input_error_of([&] { load_camera_yaml(garbage); }).find(garbage.string() + ": cannot parse calibration file"),
+      std::string::npos);
 }
 
 TEST_F(CameraFiles, CameraInfoRoundTripsForBothModels) {
@@ -341,9 +342,13 @@ TEST_F(CameraFiles, CameraInfoErrorsNameTheFileAndTheKey) {
 
 TEST_F(CameraFiles, SavingToAMissingFolderFailsWithTheFileName) {
   const fs::path file = temp("no/such/folder/camera.yaml");
-  EXPECT_EQ(input_error_of([&] { save_camera_yaml(example_camera(DistortionModel::PlumbBob), file); }).rfind(file.string() + ": cannot write", 0),
+  EXPECT_EQ(input_error_of([&] {
+              save_camera_yaml(example_camera(DistortionModel::PlumbBob), file);
+            }).rfind(file.string() + ": cannot write", 0),
             0u);
-  EXPECT_EQ(input_error_of([&] { save_camera_info(example_camera(DistortionModel::PlumbBob).intrinsics(), file); }).rfind(file.string() + ": cannot write", 0),
+  EXPECT_EQ(input_error_of([&] {
+              save_camera_info(example_camera(DistortionModel::PlumbBob).intrinsics(), file);
+            }).rfind(file.string() + ": cannot write", 0),
             0u);
   EXPECT_FALSE(fs::exists(file));
 }

@@ -162,7 +162,8 @@ TEST(TagDetector, DoorsSampleVideoAgreesWithGroundTruth) {
     for (std::string c; std::getline(ss, c, ',');) v.push_back(std::stod(c));
     ASSERT_EQ(v.size(), 15u);
     const auto dets = detector.detect(frame);
-    const auto it = std::find_if(dets.begin(), dets.end(), [&](const auto& d) { return d.id == static_cast<int>(v[3]); });
+    const auto it =
+        std::find_if(dets.begin(), dets.end(), [&](const auto& d) { return d.id == static_cast<int>(v[3]); });
     ASSERT_NE(it, dets.end()) << "frame " << v[0];
     for (int k = 0; k < 4; ++k) errors.push_back((it->corners[k] - Vector2d(v[7 + 2 * k], v[8 + 2 * k])).norm());
     ++checked;

@@ -17,9 +17,9 @@ constexpr double kHalfPi = std::numbers::pi / 2.0;
 // Eq. 16 / 21 with u_phi = 0: theta = atan(-u_r/0) = atan(-+inf) = -+pi/2, and -pi/2, +pi/2 are
 // one angle modulo pi; the function returns the representative +pi/2 of wrap_half's (-pi/2, pi/2].
 TEST(Behaviour, ZeroUPhiGivesHalfPiForBothSignsOfUr) {
-  EXPECT_EQ(heading_from_force_rates(1.0, 0.0, 0.3), kHalfPi);    // -1/+0 = -inf: -pi/2 = +pi/2 mod pi
-  EXPECT_EQ(heading_from_force_rates(-1.0, 0.0, 0.3), kHalfPi);   // +1/+0 = +inf: +pi/2
-  EXPECT_EQ(heading_from_force_rates(2.5, -0.0, 0.3), kHalfPi);   // -0.0 == 0.0: the same branch
+  EXPECT_EQ(heading_from_force_rates(1.0, 0.0, 0.3), kHalfPi);      // -1/+0 = -inf: -pi/2 = +pi/2 mod pi
+  EXPECT_EQ(heading_from_force_rates(-1.0, 0.0, 0.3), kHalfPi);     // +1/+0 = +inf: +pi/2
+  EXPECT_EQ(heading_from_force_rates(2.5, -0.0, 0.3), kHalfPi);     // -0.0 == 0.0: the same branch
   EXPECT_EQ(heading_from_force_rates(-1e-300, 0.0, 0.3), kHalfPi);  // tiny but not zero: not the fallback
 }
 

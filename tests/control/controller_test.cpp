@@ -258,7 +258,7 @@ TEST(Controller, StepDoesNotAllocate) {
     for (int k = 0; k < 400; ++k) {
       in.t = k * 0.02;
       in.pose.yaw = std::fmod(0.3 + 0.01 * k, 3.0);
-      in.pose_valid = k % 100 != 50;                          // a lost pose now and then
+      in.pose_valid = k % 100 != 50;                                  // a lost pose now and then
       in.goal = k % 100 == 99 ? in.pose.position() : Vec2{5.0, 1.0};  // and an arrival
       kept.push_back(c.step(in));
     }

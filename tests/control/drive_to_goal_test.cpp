@@ -128,8 +128,7 @@ TEST(DriveToGoal, GoalExactlyBehindTurnsAroundAndArrives) {
   for (int k = 0; k < 1000 && !reached; ++k) {
     t = k * 0.02;
     const ControlOutput out = c.step({t, 0.02, q, true, goal, {}});
-    ASSERT_TRUE(std::isfinite(out.trace.phi_ref) && std::isfinite(out.wheels.right) &&
-                std::isfinite(out.wheels.left))
+    ASSERT_TRUE(std::isfinite(out.trace.phi_ref) && std::isfinite(out.wheels.right) && std::isfinite(out.wheels.left))
         << "t=" << t;
     if (k == 0) {
       EXPECT_EQ(out.trace.dphi_dtg, std::numbers::pi / 2.0);
@@ -142,8 +141,8 @@ TEST(DriveToGoal, GoalExactlyBehindTurnsAroundAndArrives) {
     max_abs_y = std::max(max_abs_y, std::abs(q.y));
   }
   ASSERT_TRUE(reached);
-  EXPECT_LT(t, 10.0);           // 2 m at 0.3 m/s is 6.7 s, plus the turn
-  EXPECT_GT(yaw_at_1s, 2.0);    // turned counter-clockwise, most of the way round
-  EXPECT_LT(max_abs_y, 0.2);    // turned on the spot, not a wide loop
+  EXPECT_LT(t, 10.0);                                        // 2 m at 0.3 m/s is 6.7 s, plus the turn
+  EXPECT_GT(yaw_at_1s, 2.0);                                 // turned counter-clockwise, most of the way round
+  EXPECT_LT(max_abs_y, 0.2);                                 // turned on the spot, not a wide loop
   EXPECT_LT(std::abs(core::wrap_angle(q.yaw - M_PI)), 0.3);  // facing -x, the goal's way
 }

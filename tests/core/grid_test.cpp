@@ -81,9 +81,9 @@ TEST(ClipRayToBox, IntervalAndMisses) {
   ASSERT_TRUE(c);
   EXPECT_DOUBLE_EQ(c->t_enter, 0.0);
   EXPECT_DOUBLE_EQ(c->t_exit, 0.7);
-  EXPECT_FALSE(clip_ray_to_box({0, 0}, {2, 1}, {-1, 0.5}, {1, 0}, 0.9));  // too short
+  EXPECT_FALSE(clip_ray_to_box({0, 0}, {2, 1}, {-1, 0.5}, {1, 0}, 0.9));    // too short
   EXPECT_FALSE(clip_ray_to_box({0, 0}, {2, 1}, {-1, 0.5}, {-1, 0}, 10.0));  // behind
-  EXPECT_FALSE(clip_ray_to_box({0, 0}, {2, 1}, {-1, 1.5}, {1, 0}, 10.0));  // parallel, above
+  EXPECT_FALSE(clip_ray_to_box({0, 0}, {2, 1}, {-1, 1.5}, {1, 0}, 10.0));   // parallel, above
 }
 
 TEST(GridCastRay, HandCases) {
@@ -208,12 +208,12 @@ TEST(DistanceToOccupied, AgreesWithBruteForce) {
 
 TEST(DistanceToOccupied, HandCases) {
   OccupancyGrid g = make_grid(0, 0, 0.1, 10, 10);
-  g.set(5, 2, true);  // [0.5, 0.6] x [0.2, 0.3]
-  EXPECT_EQ(distance_to_occupied(g, {0.55, 0.25}, 1.0), 0.0);  // inside
-  EXPECT_EQ(distance_to_occupied(g, {0.55, 0.25}, 0.0), 0.0);  // inside, zero radius
-  EXPECT_NEAR(distance_to_occupied(g, {0.2, 0.25}, 1.0), 0.3, 1e-12);   // left of it
-  EXPECT_NEAR(distance_to_occupied(g, {0.9, 0.7}, 1.0), 0.5, 1e-12);    // corner (0.6, 0.3): hypot(0.3, 0.4)
-  EXPECT_TRUE(std::isinf(distance_to_occupied(g, {0.9, 0.7}, 0.49)));   // outside the search radius
+  g.set(5, 2, true);                                                     // [0.5, 0.6] x [0.2, 0.3]
+  EXPECT_EQ(distance_to_occupied(g, {0.55, 0.25}, 1.0), 0.0);            // inside
+  EXPECT_EQ(distance_to_occupied(g, {0.55, 0.25}, 0.0), 0.0);            // inside, zero radius
+  EXPECT_NEAR(distance_to_occupied(g, {0.2, 0.25}, 1.0), 0.3, 1e-12);    // left of it
+  EXPECT_NEAR(distance_to_occupied(g, {0.9, 0.7}, 1.0), 0.5, 1e-12);     // corner (0.6, 0.3): hypot(0.3, 0.4)
+  EXPECT_TRUE(std::isinf(distance_to_occupied(g, {0.9, 0.7}, 0.49)));    // outside the search radius
   EXPECT_NEAR(distance_to_occupied(g, {-2.0, 0.25}, kInf), 2.5, 1e-12);  // from outside the grid
   EXPECT_TRUE(std::isinf(distance_to_occupied(make_grid(0, 0, 0.1, 4, 4), {0.1, 0.1}, kInf)));
   EXPECT_THROW(distance_to_occupied(g, {0, 0}, -1.0), std::invalid_argument);

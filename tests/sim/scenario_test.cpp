@@ -457,11 +457,13 @@ TEST(ScenarioErrors, PlacementsAreRefusedWithTheirKey) {
   };
   const std::string start_goal = "robots:\n  - start: {x: 0.5, y: 1.5}\n    goal: ";
   const std::vector<Case> cases = {
-      {"start inside a box", "obstacles:\n  - {type: box, x: 0.5, y: 1.5, size_x: 0.4, size_y: 0.4}\n" + std::string(kOneRobot),
+      {"start inside a box",
+       "obstacles:\n  - {type: box, x: 0.5, y: 1.5, size_x: 0.4, size_y: 0.4}\n" + std::string(kOneRobot),
        "'robots[0].start'", "overlaps an obstacle"},
       // Free centre, but the body (radius 0.1 m) reaches into a circle 0.05 m away.
-      {"body reaches into a circle", "obstacles:\n  - {type: circle, x: 0.8, y: 1.5, radius: 0.25}\n" + std::string(kOneRobot),
-       "'robots[0].start'", "overlaps"},
+      {"body reaches into a circle",
+       "obstacles:\n  - {type: circle, x: 0.8, y: 1.5, radius: 0.25}\n" + std::string(kOneRobot), "'robots[0].start'",
+       "overlaps"},
       {"goal outside the arena", start_goal + "{x: 4.5, y: 1.5}\n", "'robots[0].goal'", "outside the arena"},
       {"goal inside a circle", "obstacles:\n  - {type: circle, x: 3.5, y: 1.5, radius: 0.2}\n" + std::string(kOneRobot),
        "'robots[0].goal'", "inside an obstacle"},
@@ -608,8 +610,19 @@ TEST(ScenarioErrors, RobotsEmptyOrMissing) {
 TEST(RobotsYaml, EveryFieldReadsBackWithAwkwardNames) {
   using namespace smbc::sim;
   namespace control = smbc::control;
-  const std::vector<std::string> names = {"agent #1: left", "  leading spaces", "quote \" and ' here", "ünïcødé ロボット",
-                                          "~", "true", "- dash", "[x]", "{y}", "null", "", "two\nlines", "tab\there"};
+  const std::vector<std::string> names = {"agent #1: left",
+                                          "  leading spaces",
+                                          "quote \" and ' here",
+                                          "ünïcødé ロボット",
+                                          "~",
+                                          "true",
+                                          "- dash",
+                                          "[x]",
+                                          "{y}",
+                                          "null",
+                                          "",
+                                          "two\nlines",
+                                          "tab\there"};
   std::mt19937_64 rng(7);
   auto u = [&](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); };
   smbc::test::TempDir tmp;

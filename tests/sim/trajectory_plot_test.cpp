@@ -59,8 +59,8 @@ TEST(TrajectoryPlot, TickStepIsOneTwoOrFiveTimesAPowerOfTenWithABoundedNumberOfT
   EXPECT_DOUBLE_EQ(nice_tick_step(0.3, 10), 0.05);  // 7 ticks; 0.02 would give 16
   EXPECT_DOUBLE_EQ(nice_tick_step(0.3, 4), 0.1);
   EXPECT_DOUBLE_EQ(nice_tick_step(6.0, 10), 1.0);
-  EXPECT_DOUBLE_EQ(nice_tick_step(4.0, 10), 0.5);  // 0, 0.5, ..., 4: 9
-  EXPECT_DOUBLE_EQ(nice_tick_step(1.0, 5), 0.5);  // 0.2 would give 6
+  EXPECT_DOUBLE_EQ(nice_tick_step(4.0, 10), 0.5);   // 0, 0.5, ..., 4: 9
+  EXPECT_DOUBLE_EQ(nice_tick_step(1.0, 5), 0.5);    // 0.2 would give 6
   EXPECT_DOUBLE_EQ(nice_tick_step(10.0, 10), 2.0);  // 1 would give 11
   EXPECT_DOUBLE_EQ(nice_tick_step(250.0, 6), 50.0);
   for (const double span : {0.013, 0.3, 0.77, 1.0, 2.0, 3.3, 5.0, 6.0, 9.99, 10.0, 47.0, 1234.5})
@@ -118,9 +118,9 @@ TEST(TrajectoryPlot, AxisLabelsSitInTheMarginAndTheColourBarRunsFromDtgToOa) {
   EXPECT_GT(inked(img, {0, r.y, r.x - 2, r.height}), 100);
   EXPECT_GT(inked(img, {r.x, 0, r.width, r.y - 2}), 20);
   // Tick labels: the ends of each axis are labelled under and beside their ticks.
-  EXPECT_GT(inked(img, {r.x - 6, r.y + r.height + 6, 12, 16}), 5);  // "0" under x = 0
+  EXPECT_GT(inked(img, {r.x - 6, r.y + r.height + 6, 12, 16}), 5);            // "0" under x = 0
   EXPECT_GT(inked(img, {r.x + r.width - 6, r.y + r.height + 6, 12, 16}), 5);  // "2" under x = 2
-  EXPECT_GT(inked(img, {r.x - 24, r.y - 7, 16, 14}), 5);  // "1" left of y = 1
+  EXPECT_GT(inked(img, {r.x - 24, r.y - 7, 16, 14}), 5);                      // "1" left of y = 1
   // The turned "y (m)" at the left edge, midway down.
   EXPECT_GT(inked(img, {0, r.y + r.height / 2 - 20, 24, 40}), 20);
   // The colour bar: A = 1 at the top, A = 0 at the bottom, in the paths' colours; ticks and label right of it.

@@ -8,7 +8,7 @@
 
 #include "smbc/calibration/intrinsics.hpp"  // includes <opencv2/core.hpp>: opencv_core is PUBLIC
 #include "smbc/calibration/tag_family.hpp"
-#include "smbc/control/controller.hpp"      // Eigen: PUBLIC
+#include "smbc/control/controller.hpp"  // Eigen: PUBLIC
 #include "smbc/core/angle.hpp"
 
 static_assert(__cplusplus >= 202002L, "smbc's targets must bring C++20 (target_compile_features PUBLIC cxx_std_20)");

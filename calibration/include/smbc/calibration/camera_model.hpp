@@ -36,11 +36,13 @@ enum class DistortionModel {
 std::size_t distortion_count(DistortionModel model);  // 5, 8 or 4
 
 // The names in scenario files and on the command line, and those of ROS camera_info.
-inline constexpr core::Names<DistortionModel, 3> kDistortionModelNames({{
-    {DistortionModel::PlumbBob, "plumb_bob"}, {DistortionModel::Rational, "rational"}, {DistortionModel::Fisheye, "fisheye"}}});
-inline constexpr core::Names<DistortionModel, 3> kRosDistortionModelNames({{{DistortionModel::PlumbBob, "plumb_bob"},
-                                                                            {DistortionModel::Rational, "rational_polynomial"},
-                                                                            {DistortionModel::Fisheye, "equidistant"}}});
+inline constexpr core::Names<DistortionModel, 3> kDistortionModelNames({{{DistortionModel::PlumbBob, "plumb_bob"},
+                                                                         {DistortionModel::Rational, "rational"},
+                                                                         {DistortionModel::Fisheye, "fisheye"}}});
+inline constexpr core::Names<DistortionModel, 3> kRosDistortionModelNames(
+    {{{DistortionModel::PlumbBob, "plumb_bob"},
+      {DistortionModel::Rational, "rational_polynomial"},
+      {DistortionModel::Fisheye, "equidistant"}}});
 
 struct Intrinsics {
   int width = 0;   // px

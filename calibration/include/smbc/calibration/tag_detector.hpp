@@ -17,13 +17,13 @@ namespace smbc::calibration {
 
 struct TagDetectorParams {
   std::string family = "tag36h11";
-  double quad_decimate = 2.0;     // libapriltag's decimation of the image for quad finding
-  double quad_sigma = 0.0;        // px, Gaussian blur before quad finding
+  double quad_decimate = 2.0;  // libapriltag's decimation of the image for quad finding
+  double quad_sigma = 0.0;     // px, Gaussian blur before quad finding
   int threads = 1;
   bool refine_edges = true;
   double decode_sharpening = 0.25;
-  int max_hamming = 1;            // bits corrected (at most 2 for the detector's tables)
-  double min_decision_margin = 0; // detections below are dropped
+  int max_hamming = 1;             // bits corrected (at most 2 for the detector's tables)
+  double min_decision_margin = 0;  // detections below are dropped
 };
 
 struct TagDetection {

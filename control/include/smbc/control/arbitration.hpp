@@ -17,7 +17,8 @@
 namespace smbc::control {
 
 enum class WeightShape { Cosine, Linear };
-inline constexpr core::Names<WeightShape, 2> kWeightShapeNames({{{WeightShape::Cosine, "cosine"}, {WeightShape::Linear, "linear"}}});
+inline constexpr core::Names<WeightShape, 2> kWeightShapeNames({{{WeightShape::Cosine, "cosine"},
+                                                                 {WeightShape::Linear, "linear"}}});
 
 // Eq. 22: the weight of obstacle avoidance for theta_BA in [0, pi].
 double avoidance_weight(double theta_ba, WeightShape shape);

@@ -32,8 +32,9 @@ enum class ControllerKind {
 
 // The names of scenario files, robots.yaml, logs and --controller.
 inline constexpr core::Names<ControllerKind, 3> kControllerKindNames({{{ControllerKind::Smc, "smc"},
-                                                                     {ControllerKind::PaperLiteral, "paper-literal"},
-                                                                     {ControllerKind::PotentialField, "potential-field"}}});
+                                                                       {ControllerKind::PaperLiteral, "paper-literal"},
+                                                                       {ControllerKind::PotentialField,
+                                                                        "potential-field"}}});
 inline std::optional<ControllerKind> parse_controller_kind(std::string_view name) {
   return kControllerKindNames.parse(name);
 }
@@ -128,8 +129,8 @@ class Controller {
   std::vector<std::unique_ptr<Behaviour>> layers_;  // priority order
   std::vector<BehaviourOutput> outputs_;            // per layer, reused every tick
   std::vector<double> weights_;                     // per layer, reused every tick
-  std::size_t oa_layer_ = kNoLayer;   // index of the "oa" layer, for the legacy columns
-  std::size_t dtg_layer_ = kNoLayer;  // index of the "dtg" layer
+  std::size_t oa_layer_ = kNoLayer;                 // index of the "oa" layer, for the legacy columns
+  std::size_t dtg_layer_ = kNoLayer;                // index of the "dtg" layer
   MotionController motion_;
   std::optional<double> t_start_;
   bool reached_ = false;

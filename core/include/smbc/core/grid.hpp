@@ -32,18 +32,18 @@ namespace smbc::core {
 using Vec2 = Eigen::Vector2d;
 
 struct OccupancyGrid {
-  double origin_x = 0.0;     // m, floor position of the lower-left corner of cell (0, 0)
-  double origin_y = 0.0;     // m
-  double resolution = 0.05;  // m per cell (side of a square cell)
-  int width = 0;             // cells along x (columns)
-  int height = 0;            // cells along y (rows)
+  double origin_x = 0.0;            // m, floor position of the lower-left corner of cell (0, 0)
+  double origin_y = 0.0;            // m
+  double resolution = 0.05;         // m per cell (side of a square cell)
+  int width = 0;                    // cells along x (columns)
+  int height = 0;                   // cells along y (rows)
   std::vector<std::uint8_t> cells;  // row-major, row 0 = lowest y; 1 = occupied, 0 = free
 
   bool in_bounds(int col, int row) const { return col >= 0 && row >= 0 && col < width && row < height; }
   // Out of bounds = false (free).
   bool occupied(int col, int row) const {
-    return in_bounds(col, row) && cells[static_cast<std::size_t>(row) * static_cast<std::size_t>(width) +
-                                        static_cast<std::size_t>(col)] != 0;
+    return in_bounds(col, row) &&
+           cells[static_cast<std::size_t>(row) * static_cast<std::size_t>(width) + static_cast<std::size_t>(col)] != 0;
   }
   // Precondition: in_bounds(col, row).
   void set(int col, int row, bool occupied_cell) {

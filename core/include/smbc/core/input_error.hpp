@@ -22,7 +22,9 @@ class InputError : public std::invalid_argument {
   InputError(std::string file, std::string key, std::string problem);
   static InputError argument(std::string name, std::string problem);
   // A quantity of a parameter struct, named as the struct's field (e.g. "v_max").
-  static InputError quantity(std::string name, std::string problem) { return {"", std::move(name), std::move(problem)}; }
+  static InputError quantity(std::string name, std::string problem) {
+    return {"", std::move(name), std::move(problem)};
+  }
 
   const std::string& file() const { return file_; }
   const std::string& key() const { return key_; }

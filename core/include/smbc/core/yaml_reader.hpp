@@ -45,7 +45,7 @@ class MapReader {
     if (!v) fail(key, "must be " + names.choices() + ", got '" + s + "'");
     return *v;
   }
-  YAML::Node node(const char* key);     // required
+  YAML::Node node(const char* key);  // required
   YAML::Node optional_node(const char* key);
   std::string key_path(const char* key) const;
   const std::string& file() const { return file_; }
