@@ -48,6 +48,16 @@ inline CLI::Validator number_in(double lo, double hi, bool lo_open = false) {
       "NUMBER in " + interval);
 }
 
+// A finite number > 0.
+inline CLI::Validator positive_number() {
+  return CLI::Validator(
+      [](std::string& s) {
+        double v = 0.0;
+        return detail::parse_finite(s, v) && v > 0.0 ? std::string() : "must be a positive number, got '" + s + "'";
+      },
+      "POSITIVE");
+}
+
 // A finite number >= lo.
 inline CLI::Validator number_at_least(double lo) {
   const std::string bound = core::format_number(lo);

@@ -1,5 +1,7 @@
 #include "calibrate_command.hpp"
 
+#include "arguments.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -34,18 +36,6 @@ struct Source {
   std::string images, video, image;
   int camera = -1;  // -1: not given
 };
-
-// A number > 0. CLI11's PositiveNumber lets NaN through and names its bounds as 309-digit numbers.
-CLI::Validator positive_number() {
-  return CLI::Validator(
-      [](std::string& s) -> std::string {
-        char* end = nullptr;
-        const double v = std::strtod(s.c_str(), &end);
-        if (!s.empty() && end == s.c_str() + s.size() && std::isfinite(v) && v > 0.0) return {};
-        return "must be a positive number, got '" + s + "'";
-      },
-      "POSITIVE");
-}
 
 // A V4L2 camera index N of /dev/videoN (-1 is how the code says "no camera": it must not be given).
 CLI::Validator camera_index() {

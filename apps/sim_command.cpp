@@ -138,12 +138,6 @@ std::string sweep_cell(const sim::SweepCounts& c) {
   return std::to_string(c.arrived_clean) + "/" + std::to_string(c.runs);
 }
 
-// core::Progress draws on stderr without a newline; a line on stdout would be appended to it on the
-// terminal, so the progress line is wiped first (the next update draws it again).
-void clear_progress_line(const core::Progress& p) {
-  if (p.enabled()) std::fputs("\r\033[K", stderr);
-}
-
 void run_compare(const std::vector<std::string>& files, const std::string& out, bool perturb, bool noisy) {
   const std::array kinds{control::ControllerKind::Smc, control::ControllerKind::PaperLiteral,
                          control::ControllerKind::PotentialField};
@@ -175,7 +169,7 @@ void run_compare(const std::vector<std::string>& files, const std::string& out, 
         } else {
           const auto dir = std::filesystem::path(out) / (sc.name + "-" + std::string(control::to_string(k)));
           const sim::SimResult res = run_and_write(sc, dir);
-          clear_progress_line(progress);
+          progress.clear();
           std::cout << run_line(sc, res, dir) << std::flush;
           progress.update(++done);
           table << " " << cell(res) << " |";

@@ -19,8 +19,12 @@ Progress::Progress(std::string label, std::size_t total, std::string unit, bool 
       start_(std::chrono::steady_clock::now()),
       last_(start_) {}
 
-Progress::~Progress() {
-  if (enabled_ && drawn_) std::fputs("\r\033[K", stderr);
+Progress::~Progress() { clear(); }
+
+void Progress::clear() {
+  if (!enabled_ || !drawn_) return;
+  std::fputs("\r\033[K", stderr);
+  drawn_ = false;
 }
 
 void Progress::update(std::size_t done) {

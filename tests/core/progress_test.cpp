@@ -36,5 +36,25 @@ TEST(Progress, EnabledShowsCountPercentAndClearsTheLine) {
   EXPECT_EQ(err.substr(err.size() - 4), "\r\033[K");
 }
 
+// clear() wipes the line once; the next update draws it again at once, whatever the throttle.
+TEST(Progress, ClearWipesOnceAndTheNextUpdateRedraws) {
+  testing::internal::CaptureStderr();
+  {
+    Progress p("compare", 10, "runs", true);
+    p.update(1);
+    p.clear();
+    p.clear();
+    p.update(2);
+  }
+  const std::string err = testing::internal::GetCapturedStderr();
+  EXPECT_NE(err.find("1/10 runs"), std::string::npos) << err;
+  EXPECT_NE(err.find("2/10 runs"), std::string::npos) << err;
+  // Four wipes: one before each of the two drawings, the first clear() and the destructor's; the second
+  // clear() adds none.
+  std::size_t wipes = 0;
+  for (std::size_t at = err.find("\r\033[K"); at != std::string::npos; at = err.find("\r\033[K", at + 1)) ++wipes;
+  EXPECT_EQ(wipes, 4u) << err;
+}
+
 }  // namespace
 }  // namespace smbc::core

@@ -19,6 +19,9 @@ class Progress {
 
   // Redraws at most 10 times a second, and always at done == total.
   void update(std::size_t done);
+  // Wipes the line, so that a line printed on stdout does not run into it; the next update draws
+  // it again.
+  void clear();
   bool enabled() const { return enabled_; }
 
  private:
