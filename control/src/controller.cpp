@@ -25,39 +25,41 @@ void non_negative(const char* name, double v) {
 
 }  // namespace
 
+// The names are the structs' own fields ("velocity.v_max", "robot.axle_length"); a reader of a file
+// maps them to its keys (sim/src/scenario.cpp).
 void validate(const ControllerParams& p, const RobotConfig& r) {
   positive("robot.axle_length", r.axle_length);
   positive("robot.wheel_radius", r.wheel_radius);
   positive("robot.body_radius", r.body_radius);
   positive("robot.max_wheel_speed", r.max_wheel_speed);
   positive("robot.max_wheel_accel", r.max_wheel_accel);
-  positive("controller.k_rep", p.k_rep);
-  positive("controller.goal_tolerance", p.goal_tolerance);
-  positive("controller.k_att", p.dtg.k_att);
-  non_negative("controller.dtg_d_r", p.dtg.d_r);
-  non_negative("controller.dtg_d_phi", p.dtg.d_phi);
-  non_negative("controller.oa_d_r", p.oa.d_r);
-  non_negative("controller.oa_d_phi", p.oa.d_phi);
+  positive("k_rep", p.k_rep);
+  positive("goal_tolerance", p.goal_tolerance);
+  positive("dtg.k_att", p.dtg.k_att);
+  non_negative("dtg.d_r", p.dtg.d_r);
+  non_negative("dtg.d_phi", p.dtg.d_phi);
+  non_negative("oa.d_r", p.oa.d_r);
+  non_negative("oa.d_phi", p.oa.d_phi);
   require(std::isfinite(p.oa.side_hysteresis) && p.oa.side_hysteresis >= 0.0 && p.oa.side_hysteresis < 1.0,
-          "controller.side_hysteresis", "must be in [0, 1)", p.oa.side_hysteresis);
-  positive("controller.d_safe", p.oa.d_safe);
-  non_negative("controller.stop_margin", p.oa.stop_margin);
-  require(p.oa.d_safe > r.body_radius + p.oa.stop_margin, "controller.d_safe",
-          "must exceed robot.body_radius + controller.stop_margin", p.oa.d_safe);
-  non_negative("controller.gamma_max_deg", core::rad_to_deg(p.oa.gamma_max));
-  require(p.oa.gamma_max <= std::numbers::pi / 2.0, "controller.gamma_max_deg", "must be at most 90",
+          "oa.side_hysteresis", "must be in [0, 1)", p.oa.side_hysteresis);
+  positive("oa.d_safe", p.oa.d_safe);
+  non_negative("oa.stop_margin", p.oa.stop_margin);
+  require(p.oa.d_safe > r.body_radius + p.oa.stop_margin, "oa.d_safe", "must exceed the body radius + the stop margin",
+          p.oa.d_safe);
+  non_negative("oa.gamma_max", core::rad_to_deg(p.oa.gamma_max));  // reported in degrees, as files write it
+  require(p.oa.gamma_max <= std::numbers::pi / 2.0, "oa.gamma_max", "must be at most 90 degrees",
           core::rad_to_deg(p.oa.gamma_max));
-  positive("controller.v_max", p.velocity.v_max);
-  require(p.velocity.v_max <= r.max_wheel_speed, "controller.v_max", "must not exceed robot.max_wheel_speed",
+  positive("velocity.v_max", p.velocity.v_max);
+  require(p.velocity.v_max <= r.max_wheel_speed, "velocity.v_max", "must not exceed the robot's max_wheel_speed",
           p.velocity.v_max);
-  positive("controller.accel", p.velocity.accel);
+  positive("velocity.accel", p.velocity.accel);
   require(std::isfinite(p.velocity.obstacle_min_scale) && p.velocity.obstacle_min_scale > 0.0 &&
               p.velocity.obstacle_min_scale <= 1.0,
-          "controller.obstacle_min_scale", "must be in (0, 1]", p.velocity.obstacle_min_scale);
-  non_negative("controller.motion_d_r", p.motion.d_r);
-  non_negative("controller.motion_d_phi", p.motion.d_phi);
-  positive("controller.lookahead", p.motion.lookahead);
-  positive("controller.max_ref_error", p.motion.max_ref_error);
+          "velocity.obstacle_min_scale", "must be in (0, 1]", p.velocity.obstacle_min_scale);
+  non_negative("motion.d_r", p.motion.d_r);
+  non_negative("motion.d_phi", p.motion.d_phi);
+  positive("motion.lookahead", p.motion.lookahead);
+  positive("motion.max_ref_error", p.motion.max_ref_error);
 }
 
 namespace {

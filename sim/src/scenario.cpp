@@ -120,6 +120,41 @@ void read_world(core::MapReader& top, World& w, const std::filesystem::path& dir
 
 }  // namespace
 
+namespace {
+
+// control::validate names quantities by their fields; this is where a scenario file or
+// robots.yaml keeps each of them (the keys read_controller_params reads).
+constexpr std::pair<std::string_view, std::string_view> kControllerKeys[] = {
+    {"k_rep", "k_rep"},
+    {"goal_tolerance", "goal_tolerance"},
+    {"dtg.k_att", "k_att"},
+    {"dtg.d_r", "dtg_d_r"},
+    {"dtg.d_phi", "dtg_d_phi"},
+    {"oa.d_r", "oa_d_r"},
+    {"oa.d_phi", "oa_d_phi"},
+    {"oa.side_hysteresis", "side_hysteresis"},
+    {"oa.d_safe", "d_safe"},
+    {"oa.stop_margin", "stop_margin"},
+    {"oa.gamma_max", "gamma_max_deg"},
+    {"velocity.v_max", "v_max"},
+    {"velocity.accel", "accel"},
+    {"velocity.obstacle_min_scale", "obstacle_min_scale"},
+    {"motion.d_r", "motion_d_r"},
+    {"motion.d_phi", "motion_d_phi"},
+    {"motion.lookahead", "lookahead"},
+    {"motion.max_ref_error", "max_ref_error"},
+};
+
+// An error of control::validate, located in `file` under the key of its quantity; the robot's
+// quantities ("robot.axle_length") are already the file's keys.
+core::InputError controller_error_in(const core::InputError& e, const std::string& file) {
+  for (const auto& [quantity, key] : kControllerKeys)
+    if (e.key() == quantity) return e.located(file, "controller." + std::string(key));
+  return e.located(file);
+}
+
+}  // namespace
+
 control::RobotConfig read_robot_config(core::MapReader& r, control::RobotConfig c) {
   c.axle_length = r.positive("axle_length", c.axle_length);
   c.wheel_radius = r.positive("wheel_radius", c.wheel_radius);
@@ -316,7 +351,7 @@ RobotsFile load_robots_yaml(const std::filesystem::path& path) {
     try {
       control::validate(out.controller, out.robots.back().config);
     } catch (const core::InputError& e) {
-      throw e.located(file);
+      throw controller_error_in(e, file);
     }
   }
   top.done();
@@ -481,7 +516,7 @@ void validate_scenario(const Scenario& s) {
     try {
       control::validate(s.controller, r.config);
     } catch (const core::InputError& e) {
-      throw e.located(s.source);
+      throw controller_error_in(e, s.source);
     }
     auto inside_arena = [&](Vec2 p, double margin) {
       return p.x() >= a.xmin + margin && p.x() <= a.xmax - margin && p.y() >= a.ymin + margin &&

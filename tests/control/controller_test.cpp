@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "smbc/core/input_error.hpp"
+
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -108,8 +110,9 @@ TEST(Controller, ValidateNamesTheParameter) {
   try {
     validate(p, {});
     FAIL();
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("controller.v_max"), std::string::npos);
+  } catch (const smbc::core::InputError& e) {
+    EXPECT_EQ(e.key(), "velocity.v_max");
+    EXPECT_TRUE(e.file().empty());
   }
 }
 

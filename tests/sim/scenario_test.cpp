@@ -447,6 +447,32 @@ TEST(ScenarioErrors, NotANumber) {
   expect_config_error(f3, {"'dt'", "finite"});
 }
 
+// Limits that control::validate checks (across fields, or beyond what the reader checks) come back
+// under the file's key, not the struct's field name.
+TEST(ScenarioErrors, ControllerLimitsAreReportedUnderTheFileKey) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"{v_max: 0.5}", "'controller.v_max'"},              // above the robot's max_wheel_speed 0.4
+      {"{d_safe: 0.12}", "'controller.d_safe'"},           // not beyond body radius 0.1 + stop margin 0.05
+      {"{side_hysteresis: 1}", "'controller.side_hysteresis'"},
+      {"{gamma_max_deg: 95}", "'controller.gamma_max_deg'"},
+      {"{obstacle_min_scale: 2}", "'controller.obstacle_min_scale'"},
+  };
+  TempDir tmp;
+  for (const auto& [controller, key] : cases) {
+    SCOPED_TRACE(controller);
+    expect_config_error(tmp.write("s.yaml", std::string(kArena) + "controller: " + controller + "\n" + kOneRobot),
+                        {key});
+    const fs::path robots = tmp.write("robots.yaml", "controller: " + controller + "\nrobots:\n  - goal: {x: 1, y: 1}\n");
+    try {
+      (void)load_robots_yaml(robots);
+      ADD_FAILURE() << "robots.yaml loaded";
+    } catch (const core::InputError& e) {
+      EXPECT_EQ(e.file(), robots.string());
+      EXPECT_EQ("'" + e.key() + "'", key);
+    }
+  }
+}
+
 // Robots placed where they cannot be: each case names the key and the problem.
 TEST(ScenarioErrors, PlacementsAreRefusedWithTheirKey) {
   struct Case {

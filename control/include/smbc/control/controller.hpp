@@ -57,7 +57,8 @@ struct ControllerParams {
   MotionControllerParams motion;
 };
 
-// Throws std::invalid_argument naming the parameter (e.g. "controller.v_max: must be positive").
+// Throws core::InputError naming the quantity by its field (e.g. "velocity.v_max: must be a positive
+// number"; the robot's as "robot.axle_length").
 void validate(const ControllerParams& params, const RobotConfig& robot);
 
 struct ControlInput {
