@@ -2,7 +2,6 @@
 
 #include <array>
 #include <cstdint>
-#include <cstdio>
 #include <iomanip>
 #include <iostream>
 #include <limits>

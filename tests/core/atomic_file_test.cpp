@@ -1,0 +1,69 @@
+#include "smbc/core/atomic_file.hpp"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <random>
+#include <sstream>
+
+#include "smbc/core/input_error.hpp"
+
+namespace smbc::core {
+namespace {
+
+namespace fs = std::filesystem;
+
+class AtomicFileTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    std::random_device rd;
+    dir_ = fs::temp_directory_path() / ("smbc_atomic_file_" + std::to_string(rd()));
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string read(const fs::path& p) const {
+    std::ifstream in(p);
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+  }
+  std::size_t entries() const { return static_cast<std::size_t>(std::distance(fs::directory_iterator(dir_), {})); }
+  fs::path dir_;
+};
+
+TEST_F(AtomicFileTest, NothingAppearsUntilCommit) {
+  {
+    AtomicFile f(dir_ / "a.txt");
+    f.stream() << "half";
+    EXPECT_FALSE(fs::exists(dir_ / "a.txt"));
+  }  // not committed: the temporary file goes too
+  EXPECT_EQ(entries(), 0u);
+  write_file_atomically(dir_ / "a.txt", "whole\n");
+  EXPECT_EQ(read(dir_ / "a.txt"), "whole\n");
+  EXPECT_EQ(entries(), 1u);
+}
+
+// One target that cannot be replaced (a folder) fails the set before any file is renamed.
+TEST_F(AtomicFileTest, CommitAllIsAllOrNothing) {
+  fs::create_directories(dir_ / "b.txt");
+  AtomicFile a(dir_ / "a.txt"), b(dir_ / "b.txt");
+  a.stream() << "a";
+  b.stream() << "b";
+  EXPECT_THROW(AtomicFile::commit_all({&a, &b}), std::runtime_error);
+  EXPECT_FALSE(fs::exists(dir_ / "a.txt"));
+}
+
+TEST_F(AtomicFileTest, OutputFolderErrorsNameTheArgument) {
+  EXPECT_NO_THROW(make_output_dir(dir_ / "x" / "y"));
+  EXPECT_TRUE(fs::is_directory(dir_ / "x" / "y"));
+  std::ofstream(dir_ / "file") << "";
+  try {
+    make_output_dir(dir_ / "file", "--report");
+    FAIL() << "a file was accepted as a folder";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.argument_name(), "--report");
+  }
+}
+
+}  // namespace
+}  // namespace smbc::core
