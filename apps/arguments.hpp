@@ -70,6 +70,19 @@ inline CLI::Validator number_at_least(double lo) {
       "NUMBER >= " + bound);
 }
 
+// An option checked by a parser of ours, parse(text, problem), that leaves `problem` empty when
+// the text is good (--size, --ids): the option is refused with the parser's own words.
+template <class Parse>
+CLI::Validator parsed_by(Parse parse, const std::string& name) {
+  return CLI::Validator(
+      [parse](std::string& s) {
+        std::string problem;
+        parse(s, problem);
+        return problem;
+      },
+      name);
+}
+
 // Scenario files (a std::string or a std::vector of them): each must exist before anything runs
 // (load_scenario says what is wrong inside one).
 template <class Files>

@@ -293,13 +293,7 @@ void add_synth_commands(CLI::App& app) {
   sub->add_option("--out", o->out, "Output folder")->required();
   sub->add_option("--fps", o->fps, "Frames per second")->capture_default_str()->check(number_in(0.0, 240.0, true));
   sub->add_option("--size", o->size, "Image size WIDTHxHEIGHT (default: the scenario's camera)")
-      ->check(CLI::Validator(
-          [](std::string& s) {
-            std::string problem;
-            parse_size(s, problem);
-            return problem;
-          },
-          "WIDTHxHEIGHT"));
+      ->check(parsed_by([](const std::string& s, std::string& problem) { parse_size(s, problem); }, "WIDTHxHEIGHT"));
   sub->add_option("--format", o->format, "mp4: one video file; png: one PNG per frame")
       ->capture_default_str()
       ->check(CLI::IsMember({"mp4", "png"}));
@@ -315,13 +309,7 @@ void add_synth_commands(CLI::App& app) {
       ->check(CLI::IsMember(calibration::tag_families()));
   tags->add_option("--ids", t->ids, "Ids: ranges and lists, e.g. 0-9 or 1,4,7")
       ->capture_default_str()
-      ->check(CLI::Validator(
-          [](std::string& s) {
-            std::string problem;
-            parse_ids(s, problem);
-            return problem;
-          },
-          "IDS"));
+      ->check(parsed_by([](const std::string& s, std::string& problem) { parse_ids(s, problem); }, "IDS"));
   tags->add_option("--size-mm", t->size_mm, "Printed edge of the tag's square (black border for tag36h11), mm")
       ->capture_default_str()
       ->check(number_in(0.0, 2000.0, true));
