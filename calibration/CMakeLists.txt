@@ -15,13 +15,6 @@ target_include_directories(smbc_apriltag SYSTEM INTERFACE $<BUILD_INTERFACE:${AP
 target_link_libraries(smbc_apriltag INTERFACE $<BUILD_INTERFACE:${APRILTAG_LIBRARY}> $<BUILD_INTERFACE:${APRILTAG_UTILS_LIBRARY}>)
 smbc_install_library(smbc_apriltag apriltag)  # exported as smbc::apriltag (no files)
 
-file(GLOB SMBC_CALIBRATION_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-add_library(smbc_calibration ${SMBC_CALIBRATION_SOURCES})
-add_library(smbc::calibration ALIAS smbc_calibration)
-target_include_directories(smbc_calibration PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-                                               $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)  # include/smbc/calibration/
-target_compile_features(smbc_calibration PUBLIC cxx_std_20)
 # Public headers use Eigen and cv::Mat / cv::Size (intrinsics.hpp); the rest is private.
-target_link_libraries(smbc_calibration PUBLIC smbc::core Eigen3::Eigen opencv_core
-                      PRIVATE opencv_calib3d opencv_aruco opencv_imgproc yaml-cpp smbc::apriltag $<BUILD_INTERFACE:smbc_warnings>)
-smbc_install_library(smbc_calibration calibration)  # exported as smbc::calibration
+smbc_add_module(calibration PUBLIC smbc::core Eigen3::Eigen opencv_core
+                PRIVATE opencv_calib3d opencv_aruco opencv_imgproc yaml-cpp smbc::apriltag)

@@ -62,3 +62,20 @@ function(smbc_package_dependencies out_var)
   list(REMOVE_DUPLICATES components)
   set(${out_var} ${components} PARENT_SCOPE)
 endfunction()
+
+# smbc_add_module(<module> [PUBLIC deps...] [PRIVATE deps...]): the library of one module folder:
+# MODULE/src/*.cpp as the static library smbc_<module> (alias smbc::<module>), its public headers
+# under MODULE/include/smbc/<module>/, C++20 as a usage requirement, the project's warnings kept
+# private, and installed as smbc::<module>.
+function(smbc_add_module module)
+  cmake_parse_arguments(PARSE_ARGV 1 arg "" "" "PUBLIC;PRIVATE")
+  set(target smbc_${module})
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+  add_library(${target} ${sources})
+  add_library(smbc::${module} ALIAS ${target})
+  target_include_directories(${target} PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                              $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_compile_features(${target} PUBLIC cxx_std_20)
+  target_link_libraries(${target} PUBLIC ${arg_PUBLIC} PRIVATE ${arg_PRIVATE} $<BUILD_INTERFACE:smbc_warnings>)
+  smbc_install_library(${target} ${module})
+endfunction()

@@ -4,14 +4,10 @@
 # smbc::vision is an interface target that brings calibration (detector, camera model) along.
 file(GLOB SMBC_VISION_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 if(SMBC_VISION_SOURCES)
-  add_library(smbc_vision ${SMBC_VISION_SOURCES})
-  target_include_directories(smbc_vision PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-                                            $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)  # include/smbc/vision/
-  target_compile_features(smbc_vision PUBLIC cxx_std_20)
-  target_link_libraries(smbc_vision PUBLIC smbc::calibration opencv_core PRIVATE opencv_imgproc $<BUILD_INTERFACE:smbc_warnings>)
+  smbc_add_module(vision PUBLIC smbc::calibration opencv_core PRIVATE opencv_imgproc)
 else()
   add_library(smbc_vision INTERFACE)
   target_link_libraries(smbc_vision INTERFACE smbc::calibration)
+  add_library(smbc::vision ALIAS smbc_vision)
+  smbc_install_library(smbc_vision vision)  # exported as smbc::vision
 endif()
-add_library(smbc::vision ALIAS smbc_vision)
-smbc_install_library(smbc_vision vision)  # exported as smbc::vision
