@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "arguments.hpp"
+#include "camera_loop.hpp"
 #include "smbc/core/angle.hpp"
 #include "smbc/core/atomic_file.hpp"
 #include "smbc/core/progress.hpp"
@@ -32,9 +33,12 @@ struct SimOptions {
   std::vector<double> start;
   std::vector<double> goal;
   std::optional<std::int64_t> seed;
+  bool camera = false;
+  CameraLoopParams camera_params;
 };
 
-sim::SimResult run_and_write(const sim::Scenario& sc, const std::filesystem::path& dir);
+sim::SimResult run_and_write(const sim::Scenario& sc, const std::filesystem::path& dir,
+                             const std::optional<CameraLoopParams>& camera = std::nullopt);
 std::string run_line(const sim::Scenario& sc, const sim::SimResult& res, const std::filesystem::path& dir);
 
 // The options' counts and ranges are CLI11's (add_sim_command); what is left is to apply them.
@@ -51,21 +55,46 @@ void run_sim(const SimOptions& o) {
   }
   if (o.seed) sc.seed = static_cast<std::uint64_t>(*o.seed);
   sim::validate_scenario(sc);
-  const sim::SimResult res = run_and_write(sc, o.out);
+  const sim::SimResult res =
+      run_and_write(sc, o.out, o.camera ? std::optional<CameraLoopParams>(o.camera_params) : std::nullopt);
   std::cout << run_line(sc, res, o.out);
 }
 
+// The columns log.csv gains with the camera in the loop: the estimate the tick's command came from.
+const std::vector<std::string> kEstimateColumns{"est_t", "est_status", "est_x", "est_y", "est_yaw", "est_error_m",
+                                                "est_yaw_error_deg"};
+
+std::vector<std::string> estimate_cells(const RobotEstimate& e) {
+  auto num = [](double v) { return std::isfinite(v) ? core::format_number(v, 9) : std::string(); };
+  const bool lost = e.status == vision::TrackStatus::Lost;
+  return {num(e.t),
+          std::string(vision::kTrackStatusNames.name(e.status)),
+          lost ? "" : num(e.pose.x),
+          lost ? "" : num(e.pose.y),
+          lost ? "" : num(e.pose.yaw),
+          num(e.error_m),
+          num(core::rad_to_deg(e.yaw_error_rad))};
+}
+
 // Runs a validated scenario and writes log.csv, summary.json and trajectory.png into dir, all
-// three complete or none of them.
-sim::SimResult run_and_write(const sim::Scenario& sc, const std::filesystem::path& dir) {
+// three complete or none of them. With `camera`, the robots are driven by the vision pipeline on
+// rendered frames (camera_loop.hpp).
+sim::SimResult run_and_write(const sim::Scenario& sc, const std::filesystem::path& dir,
+                             const std::optional<CameraLoopParams>& camera) {
+  std::unique_ptr<CameraLoop> loop;
+  if (camera) loop = std::make_unique<CameraLoop>(sc, *camera);  // bad input is refused before any output
   make_output_dir(dir);
   AtomicFile log(dir / "log.csv");
   std::ostream& csv = log.stream();
-  sim::write_tick_header(csv);
+  sim::write_tick_header(csv, loop ? kEstimateColumns : std::vector<std::string>{});
   std::vector<std::vector<sim::PathSample>> paths(sc.robots.size());
   sim::Simulation simulation(sc);
+  if (loop) simulation.set_command_source([&](const sim::Simulation& s, auto& out) { (*loop)(s, out); });
   const sim::SimResult res = simulation.run([&](const sim::TickRecord& r) {
-    sim::write_tick_row(csv, r);
+    if (loop)
+      sim::write_tick_row(csv, r, estimate_cells(loop->estimates()[r.robot]));
+    else
+      sim::write_tick_row(csv, r);
     paths[r.robot].push_back({r.pose.position(), r.trace.a});
   });
   for (std::size_t i = 0; i < sc.robots.size(); ++i)
@@ -79,6 +108,7 @@ sim::SimResult run_and_write(const sim::Scenario& sc, const std::filesystem::pat
   summary["end_time_s"] = res.end_time;
   summary["all_reached"] = res.all_reached();
   summary["any_collision"] = res.any_collision();
+  if (loop) summary["camera"] = loop->summary();
   summary["robots"] = nlohmann::json::array();
   for (std::size_t i = 0; i < res.robots.size(); ++i) {
     const auto& r = res.robots[i];
@@ -203,6 +233,17 @@ void add_sim_command(CLI::App& app) {
       ->check(finite_number());
   sub->add_option("--seed", opts->seed, "Seed for sensor and plant noise")
       ->check(CLI::Range(std::int64_t{0}, std::numeric_limits<std::int64_t>::max(), "NONNEGATIVE"));
+  CLI::Option* camera = sub->add_flag(
+      "--camera", opts->camera, "Camera in the loop: drive the robots from the vision pipeline on rendered frames");
+  sub->add_option("--fps", opts->camera_params.fps, "With --camera: frames per second")
+      ->capture_default_str()
+      ->check(number_in(0.0, 240.0, true))
+      ->needs(camera);
+  sub->add_option("--latency", opts->camera_params.latency,
+                  "With --camera: seconds from a frame's capture to its command at the robot")
+      ->capture_default_str()
+      ->check(number_in(0.0, 1.0))
+      ->needs(camera);
   sub->callback([opts] { run_sim(*opts); });
 
   auto files = std::make_shared<std::vector<std::string>>();

@@ -21,6 +21,7 @@
 #include "smbc/sim/frame_clock.hpp"
 #include "smbc/sim/renderer.hpp"
 #include "smbc/sim/simulation.hpp"
+#include "smbc/sim/visibility.hpp"
 
 namespace smbc::apps {
 
@@ -156,13 +157,19 @@ void run_synth(const SynthOptions& o) {
   const std::optional<cv::Size> size = o.size.empty() ? std::nullopt : std::optional<cv::Size>(parse_size(o.size));
   const calibration::CameraModel camera = sim::scenario_camera(sc, size);
   const sim::Renderer renderer(camera, sc.render);
+  if (const auto problem = sim::camera_coverage_problem(sc, camera))
+    std::cerr << "smbc: warning: " << sc.source << ": " << *problem
+              << "; groundtruth.csv's visible column says which tags are in view\n";
 
   const fs::path dir(o.out);
   make_output_dir(dir);
   const cv::Size image(camera.intrinsics().width, camera.intrinsics().height);
   FrameSink frames(dir, file_name_of(sc.name), o.format, o.fps, image);
   AtomicFile gt(dir / "groundtruth.csv");
-  gt.stream() << std::setprecision(10) << "frame,t,robot,tag_id,x,y,yaw,c0_u,c0_v,c1_u,c1_v,c2_u,c2_v,c3_u,c3_v\n";
+  // The pose and corners are at t_pose, the middle of the frame's exposure [t - exposure, t]: what a
+  // blurred frame shows. visible: the fraction of the tag in the image and not hidden.
+  gt.stream() << std::setprecision(10)
+              << "frame,t,robot,tag_id,x,y,yaw,c0_u,c0_v,c1_u,c1_v,c2_u,c2_v,c3_u,c3_v,t_pose,visible\n";
 
   sim::Simulation simulation(sc);
   std::vector<sim::RobotState> states(sc.robots.size());
@@ -182,13 +189,16 @@ void run_synth(const SynthOptions& o) {
         if (!sim::frame_due(clock, tf, simulation.time())) return;
         sim::carry_forward(simulation, tf - simulation.time(), states);
         frames.write(renderer.render(sc.world, tf, states, frame), frame);
+        const double t_pose = tf - sc.render.exposure / 2.0;
         for (std::size_t i = 0; i < states.size(); ++i) {
-          const auto c = renderer.tag_corners_px(states[i]);
-          const auto& p = states[i].pose;
+          sim::RobotState at_mid = states[i];
+          at_mid.pose = sim::carried_pose(simulation.robots()[i], t_pose - simulation.time());
+          const auto c = renderer.tag_corners_px(at_mid);
+          const auto& p = at_mid.pose;
           gt.stream() << frame << ',' << tf << ',' << i << ',' << states[i].look.tag.id << ',' << p.x << ',' << p.y
                       << ',' << p.yaw;
           for (const auto& q : c) gt.stream() << ',' << q.x() << ',' << q.y();
-          gt.stream() << '\n';
+          gt.stream() << ',' << t_pose << ',' << sim::tag_visible_fraction(camera, sc.world, tf, states, i) << '\n';
         }
         progress.update(++frame);
       }

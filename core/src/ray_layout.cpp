@@ -17,6 +17,8 @@ void validate(const RayLayout& p) {
   }
   for (double b : p.bearings)
     if (!std::isfinite(b)) throw InputError::quantity("bearings", "must be finite, got " + format_number(b));
+  if (!std::isfinite(p.max_range) || p.max_range <= 0.0)
+    throw InputError::quantity("max_range", "must be positive, got " + format_number(p.max_range));
 }
 
 std::vector<double> ray_bearings(const RayLayout& p) {

@@ -18,8 +18,6 @@ void validate(const RangeSensorParams& p) {
     throw e.prefixed("sensor.");
   }
   auto bad = [](const char* key, const std::string& what) { throw core::InputError::quantity(key, what); };
-  if (!std::isfinite(p.max_range) || p.max_range <= 0.0)
-    bad("sensor.max_range", "must be positive, got " + core::format_number(p.max_range));
   if (!std::isfinite(p.noise_std) || p.noise_std < 0.0)
     bad("sensor.noise_std", "must not be negative, got " + core::format_number(p.noise_std));
   if (!(p.dropout >= 0.0 && p.dropout <= 1.0))

@@ -41,6 +41,10 @@ bool Simulation::step(const std::function<void(const TickRecord&)>& on_tick) {
     return false;
   const double dt = scenario_.dt;
   std::vector<control::WheelSpeeds> commands(n);
+  if (source_) {
+    sourced_.assign(n, {});
+    source_(*this, sourced_);
+  }
   for (std::size_t i = 0; i < n; ++i) {
     const std::vector<Circle> other = others(i);
     const WorldSnapshot world(scenario_.world, t_, other);
@@ -59,12 +63,17 @@ bool Simulation::step(const std::function<void(const TickRecord&)>& on_tick) {
       res.time_s = t_;
     }
     if (!done_[i]) {
-      ranges_ = sense(world, truth, scenario_.sensor, rngs_[i]);
-      const control::ControlOutput out = controllers_[i].step(
-          {t_, dt, plants_[i].measured_pose(rngs_[i]), true, scenario_.robots[i].goal, ranges_});
-      rec.command = out.wheels;
-      rec.trace = out.trace;
-      if (out.trace.goal_reached) {
+      if (source_) {
+        rec.command = sourced_[i].wheels;
+        rec.trace = sourced_[i].trace;
+      } else {
+        ranges_ = sense(world, truth, scenario_.sensor, rngs_[i]);
+        const control::ControlOutput out = controllers_[i].step(
+            {t_, dt, plants_[i].measured_pose(rngs_[i]), true, scenario_.robots[i].goal, ranges_});
+        rec.command = out.wheels;
+        rec.trace = out.trace;
+      }
+      if (rec.trace.goal_reached) {
         res.reached = true;
         done_[i] = true;
         res.time_s = t_;

@@ -53,9 +53,10 @@ const fs::path kSource = SMBC_SOURCE_DIR;
 const fs::path kExe = SMBC_EXE;
 const fs::path kDoors = kSource / "datasets" / "scenarios" / "doors.yaml";
 
-constexpr const char* kHeader = "frame,t,robot,tag_id,x,y,yaw,c0_u,c0_v,c1_u,c1_v,c2_u,c2_v,c3_u,c3_v";
-enum Col { FRAME, T, ROBOT, TAG_ID, X, Y, YAW, C0U };  // corner k: C0U + 2k, C0U + 2k + 1
-constexpr std::size_t kColumns = 15;
+constexpr const char* kHeader =
+    "frame,t,robot,tag_id,x,y,yaw,c0_u,c0_v,c1_u,c1_v,c2_u,c2_v,c3_u,c3_v,t_pose,visible";
+enum Col { FRAME, T, ROBOT, TAG_ID, X, Y, YAW, C0U, T_POSE = 15, VISIBLE };  // corner k: C0U + 2k, C0U + 2k + 1
+constexpr std::size_t kColumns = 17;
 
 std::string synth_args(const fs::path& scenario, const fs::path& out, const std::string& extra) {
   return "synth " + quote(scenario.string()) + " --out " + quote(out.string()) + (extra.empty() ? "" : " " + extra);
@@ -151,6 +152,8 @@ TEST_F(SynthDoorsPng, WritesFramesGroundTruthCameraAndScenario) {
     EXPECT_NEAR(row[T], static_cast<double>(k) / 30.0, 1e-9);
     EXPECT_EQ(row[ROBOT], 0.0);
     EXPECT_EQ(row[TAG_ID], 0.0);  // the robot's index: no tag id in doors.yaml
+    EXPECT_EQ(row[T_POSE], row[T]);  // no exposure: the pose is the frame's
+    EXPECT_EQ(row[VISIBLE], 1.0);    // the camera sees the whole arena, and nothing is in the way
     for (std::size_t c = C0U; c < kColumns; ++c) EXPECT_TRUE(std::isfinite(row[c])) << "row " << k << " col " << c;
     if (k > 0) {
       // At most max_wheel_speed (0.4 m/s) for 1/30 s between frames.
@@ -318,6 +321,57 @@ TEST(SynthCommand, DetectorAgreesWithGroundTruthUpClose) {
                                                        << g.transpose();
     }
   }
+}
+
+// Blurred frames: the pose is at mid-exposure, and corners detected in the blurred frame agree with
+// it; a camera that does not cover the arena is warned about, and the tag it cannot see is not
+// listed as visible.
+TEST(SynthCommand, GroundTruthIsAtMidExposureAndSaysWhatIsVisible) {
+  TempDir tmp;
+  const fs::path scen = tmp.path() / "blur.yaml";
+  write_text(scen,
+             "name: blur\n"
+             "dt: 0.02\n"
+             "arena: {xmin: 0, ymin: 0, xmax: 4, ymax: 2}\n"
+             "camera: {height: 1.2, hfov_deg: 60, width: 640, height_px: 480, target: [0.9, 1.0]}\n"
+             "render: {noise_std: 1.0, exposure: 0.04, motion_samples: 8}\n"
+             "robots:\n"
+             "  - name: a\n"
+             "    start: {x: 0.6, y: 1.0, yaw_deg: 0}\n"
+             "    goal: {x: 3.5, y: 1.0}\n"
+             "  - name: b\n"
+             "    start: {x: 3.5, y: 0.5, yaw_deg: 0}\n"
+             "    goal: {x: 3.5, y: 1.5}\n");
+  const fs::path o = tmp.path() / "out";
+  const RunResult r = run(synth_args(scen, o, "--duration 1 --format png --fps 10"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  // From 1.2 - 0.08 m with a 60 degree lens the view is 1.29 m wide around x = 0.9: not (0, 0).
+  EXPECT_NE(r.err.find("smbc: warning: " + scen.string() + ": the camera does not see the arena's corner (0, 0)"),
+            std::string::npos)
+      << r.err;
+  const Csv gt = read_csv(o / "groundtruth.csv");
+  ASSERT_EQ(gt.rows.size(), 22u);  // frames 0..10, two robots
+  smbc::calibration::TagDetectorParams p;
+  p.quad_decimate = 1.0;
+  const smbc::calibration::TagDetector detector(p);
+  double worst = 0.0;
+  for (const auto& row : gt.rows) {
+    EXPECT_NEAR(row[T_POSE], row[T] - 0.02, 1e-9);
+    if (row[ROBOT] == 1.0) {
+      EXPECT_EQ(row[VISIBLE], 0.0);  // at x = 3.5, out of view
+      continue;
+    }
+    EXPECT_EQ(row[VISIBLE], 1.0);
+    const int k = static_cast<int>(row[FRAME]);
+    if (k == 0) continue;  // still at the start: no blur
+    const auto dets = detector.detect(cv::imread((o / "frames" / frame_name(k)).string(), cv::IMREAD_COLOR));
+    ASSERT_EQ(dets.size(), 1u) << "frame " << k;
+    for (int c = 0; c < 4; ++c)
+      worst = std::max(worst, (dets[0].corners[c] - Vector2d(row[C0U + 2 * c], row[C0U + 2 * c + 1])).norm());
+  }
+  // At up to 0.4 m/s the tag moves 16 mm (about 10 px here) during the exposure; its centre of
+  // blur is where the mid-exposure pose puts it.
+  EXPECT_LT(worst, 1.0);
 }
 
 // ---------------------------------------------------------------------------------------------

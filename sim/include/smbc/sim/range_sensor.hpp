@@ -17,9 +17,8 @@
 
 namespace smbc::sim {
 
-// rays, fov, bearings: the layout; the rest: what each ray reads.
+// rays, fov, bearings, max_range: the layout; the rest: what each ray reads.
 struct RangeSensorParams : core::RayLayout {
-  double max_range = 0.8;               // m
   double noise_std = 0.0;               // m, Gaussian on each hit
   double dropout = 0.0;                 // probability that a ray returns no hit
 };

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <ostream>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -19,11 +20,12 @@ inline constexpr int kTickLogPrecision = 9;
 // dphi_dtg, A, B, f_obs, min_range, clearance (SI units, radians; README.md, "Use").
 const std::vector<std::string>& tick_log_columns();
 
-// The header row: the column names joined by commas, and a newline.
-void write_tick_header(std::ostream& o);
+// The header row: the column names joined by commas, then `extra` (columns a caller adds after
+// them, such as the camera's estimate), and a newline.
+void write_tick_header(std::ostream& o, std::span<const std::string> extra = {});
 
-// One record as a row in the columns' order, and a newline. The stream's precision is set for the
-// row and restored after it.
-void write_tick_row(std::ostream& o, const TickRecord& r);
+// One record as a row in the columns' order, then the extra cells, and a newline. The stream's
+// precision is set for the row and restored after it.
+void write_tick_row(std::ostream& o, const TickRecord& r, std::span<const std::string> extra = {});
 
 }  // namespace smbc::sim

@@ -1,0 +1,81 @@
+// Camera in the loop (`smbc sim SCENARIO --camera`): the simulator's robots driven only by what
+// the vision pipeline makes of rendered frames.
+//   1. Frames at k / fps (sim/frame_clock.hpp), drawn by the scenario's camera after each tick
+//      from the plants carried forward to the frame's time.
+//   2. Each frame goes to the vision pipeline, timed at its mid-exposure (what a blurred frame
+//      shows), with the scenario's robots (tag mounts from their looks), sensor layout, controller
+//      and the obstacle colours of its world: nothing else of the simulator's truth.
+//   3. The command of a frame takes effect at the first tick at or after its time plus the
+//      latency; until then the previous one holds (zero before the first).
+//   4. Scored against the truth at each frame's time: pose and yaw error of every robot the
+//      pipeline does not call lost, detection of the tags fully in view (sim/visibility.hpp), and
+//      the range error of the grid scan against the exact sensor, both cast from the true pose.
+#pragma once
+
+#include <deque>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <vector>
+
+#include "smbc/sim/renderer.hpp"
+#include "smbc/sim/simulation.hpp"
+#include "smbc/vision/pipeline.hpp"
+
+namespace smbc::apps {
+
+struct CameraLoopParams {
+  double fps = 30.0;              // frames per second
+  double latency = 0.03;          // s, from a frame's mid-exposure to its command at the robot
+  double grid_resolution = 0.01;  // m, cells of the obstacle grid
+};
+
+// The pipeline's parameters for a scenario (step 2); throws core::InputError.
+vision::PipelineParams pipeline_params(const sim::Scenario& sc, const CameraLoopParams& p);
+std::vector<vision::PipelineRobot> pipeline_robots(const std::vector<sim::RobotSpec>& robots);
+
+// One robot's estimate when a tick's command was chosen, for log.csv.
+struct RobotEstimate {
+  double t = 0.0;  // s, the frame's capture time
+  vision::TrackStatus status = vision::TrackStatus::Lost;
+  control::Pose2 pose;        // estimate at t
+  double error_m = NAN;       // against the truth at t; NaN when lost
+  double yaw_error_rad = NAN;
+};
+
+class CameraLoop {
+ public:
+  CameraLoop(const sim::Scenario& sc, const CameraLoopParams& params);
+
+  // The simulation's command source (steps 1-3), to be given to Simulation::set_command_source.
+  void operator()(const sim::Simulation& sim, std::vector<sim::SourcedCommand>& out);
+
+  const std::vector<RobotEstimate>& estimates() const { return estimates_; }
+  // pose_rmse_m, yaw_rmse_deg, detection_rate, range_error_p95_m, frames, and their counts.
+  nlohmann::json summary() const;
+
+ private:
+  struct Pending {
+    double effective = 0.0;  // s
+    std::vector<sim::SourcedCommand> commands;
+  };
+  void process_frame(const sim::Simulation& sim, std::uint64_t k);
+
+  sim::Scenario sc_;
+  CameraLoopParams params_;
+  calibration::CameraModel camera_;
+  sim::Renderer renderer_;
+  vision::Pipeline pipeline_;
+  std::vector<sim::RobotState> states_;
+  std::vector<double> bearings_;
+  std::deque<Pending> pending_;
+  std::vector<sim::SourcedCommand> in_force_;
+  std::vector<RobotEstimate> estimates_;
+  std::uint64_t frame_ = 0;
+  // Step 4.
+  double sq_pos_ = 0.0, sq_yaw_ = 0.0;
+  std::size_t estimated_ = 0, visible_ = 0, found_ = 0;
+  std::vector<double> range_errors_;
+};
+
+}  // namespace smbc::apps

@@ -1,0 +1,203 @@
+// The pipeline on rendered frames: poses within a millimetre, statuses through occlusion and loss,
+// zero commands when lost, obstacles in the grid, and bad frames refused.
+#include "smbc/vision/pipeline.hpp"
+
+#include <gtest/gtest.h>
+
+#include <opencv2/imgproc.hpp>
+
+#include "smbc/core/angle.hpp"
+#include "smbc/core/input_error.hpp"
+#include "smbc/sim/renderer.hpp"
+
+using namespace smbc;
+using Eigen::Vector2d;
+
+namespace {
+
+struct Bench {
+  calibration::CameraModel camera = calibration::CameraModel::from_rig([] {
+    calibration::OverheadRig rig;
+    rig.height = 2.2;
+    rig.hfov = 1.3;
+    rig.width = 960;
+    rig.height_px = 540;
+    rig.target = {1.0, 1.0};
+    return rig;
+  }());
+  sim::World world = [] {
+    sim::World w;
+    w.arena = {0.0, 0.0, 2.0, 2.0, true};
+    w.obstacles.push_back(sim::Box{{1.5, 1.5}, {0.2, 0.3}, 0.3});
+    return w;
+  }();
+  sim::Renderer renderer{camera, sim::RenderParams{}};
+  std::vector<sim::RobotState> robots;
+  std::vector<vision::PipelineRobot> config;
+
+  Bench() {
+    for (int i = 0; i < 2; ++i) {
+      sim::RobotState r;
+      r.pose = {0.5 + 0.6 * i, 0.6, 0.3 * i};
+      r.velocity = {0.2, 0.1 * i};
+      r.look.tag.id = 4 + i;
+      robots.push_back(r);
+      vision::PipelineRobot c;
+      c.name = "r" + std::to_string(i);
+      c.tag.id = r.look.tag.id;
+      c.tag.height = r.look.height;
+      c.goal = {1.8, 0.3};
+      config.push_back(c);
+    }
+  }
+  vision::PipelineParams params() const {
+    vision::PipelineParams p;
+    p.grid = {0.01, 0.0, 0.0, 2.0, 2.0};
+    return p;
+  }
+  cv::Mat frame(double t, std::uint64_t k) const { return renderer.render(world, t, robots, k); }
+  // The robots move at their velocities for dt.
+  void advance(double dt) {
+    for (auto& r : robots) r.pose = control::integrate_pose(r.pose, r.velocity, dt);
+  }
+};
+
+}  // namespace
+
+TEST(Pipeline, TracksRobotsThatFollowItsCommandsToAMillimetre) {
+  Bench b;
+  vision::Pipeline p(b.camera, b.params(), b.config);
+  const double dt = 1.0 / 30.0;
+  for (int k = 0; k < 10; ++k) {
+    const auto& out = p.process(b.frame(k * dt, k), k * dt);
+    ASSERT_EQ(out.robots.size(), 2u);
+    for (std::size_t i = 0; i < 2; ++i) {
+      const auto& r = out.robots[i];
+      EXPECT_EQ(r.status, vision::TrackStatus::Tracked) << "frame " << k << " robot " << i;
+      EXPECT_LT((r.pose.position() - b.robots[i].pose.position()).norm(), 1e-3) << "frame " << k;
+      EXPECT_LT(std::abs(core::wrap_angle(r.pose.yaw - b.robots[i].pose.yaw)), core::deg_to_rad(0.5));
+      EXPECT_FALSE(r.scan.empty());
+    }
+    // After the first frame, while both are tracked, only windows are searched (a whole frame every 30).
+    if (k > 0) {
+      EXPECT_FALSE(out.whole_frame) << k;
+      EXPECT_FALSE(out.windows.empty());
+    }
+    for (std::size_t i = 0; i < 2; ++i)
+      b.robots[i].velocity = control::body_velocity(out.robots[i].control.wheels, b.config[i].config.axle_length);
+    b.advance(dt);
+  }
+}
+
+TEST(Pipeline, ARobotThatIgnoresItsCommandsIsStillFollowedWithinMillimetres) {
+  // Pushed along at 0.2 m/s while its commands say otherwise (up to 0.4 m/s on a wheel): the
+  // tracker's prediction is off by up to 2 cm a frame, and the observation pulls it back.
+  Bench b;
+  vision::Pipeline p(b.camera, b.params(), b.config);
+  const double dt = 1.0 / 30.0;
+  for (int k = 0; k < 10; ++k) {
+    const auto& out = p.process(b.frame(k * dt, k), k * dt);
+    for (std::size_t i = 0; i < 2; ++i) {
+      EXPECT_EQ(out.robots[i].status, vision::TrackStatus::Tracked);
+      EXPECT_LT((out.robots[i].pose.position() - b.robots[i].pose.position()).norm(), 3e-3) << k;
+    }
+    b.advance(dt);
+  }
+}
+
+TEST(Pipeline, TheBoxIsInTheGridAndTheRobotsAreNot) {
+  Bench b;
+  vision::Pipeline p(b.camera, b.params(), b.config);
+  const auto& out = p.process(b.frame(0.0, 0), 0.0);
+  ASSERT_EQ(out.obstacles.size(), 1u);
+  const auto& g = out.grid;
+  EXPECT_TRUE(g.occupied(g.col_of(1.5), g.row_of(1.5)));
+  for (const auto& r : b.robots) EXPECT_FALSE(g.occupied(g.col_of(r.pose.x), g.row_of(r.pose.y)));
+  EXPECT_TRUE(g.occupied(0, 100));  // the arena's wall
+  // Robot 0 (at 0.5, 0.6, facing +x) sees robot 1 (a disc of 0.1 m at 1.1, 0.6) straight ahead:
+  // 0.6 - 0.1 = 0.5 m, less up to two 1 cm cells (the disc's cells are marked conservatively).
+  const auto& ahead = out.robots[0].scan.front();
+  EXPECT_EQ(ahead.bearing, 0.0);
+  EXPECT_TRUE(ahead.hit);
+  EXPECT_NEAR(ahead.range, 0.49, 0.011);
+}
+
+TEST(Pipeline, ARobotOutOfViewIsPredictedThenLostWithAZeroCommand) {
+  Bench b;
+  auto params = b.params();
+  params.tracker.lost_after = 0.2;
+  vision::Pipeline p(b.camera, params, b.config);
+  const double dt = 1.0 / 30.0;
+  p.process(b.frame(0.0, 0), 0.0);
+  b.robots[1].pose.x = 50.0;  // carried away, out of the image
+  int k = 1;
+  for (; k * dt <= 0.2 + 1e-9; ++k) {  // up to lost_after since the last observation: predicted
+    const auto& out = p.process(b.frame(k * dt, k), k * dt);
+    EXPECT_EQ(out.robots[1].status, vision::TrackStatus::Predicted) << k;
+    // Once a frame has missed it (k = 1, searched in windows), the whole frame is searched.
+    EXPECT_TRUE(k == 1 || out.whole_frame) << k;
+  }
+  const auto& out = p.process(b.frame(k * dt, k), k * dt);
+  EXPECT_EQ(out.robots[1].status, vision::TrackStatus::Lost);
+  EXPECT_EQ(out.robots[1].control.wheels.right, 0.0);
+  EXPECT_EQ(out.robots[1].control.wheels.left, 0.0);
+  EXPECT_EQ(out.robots[0].status, vision::TrackStatus::Tracked);
+}
+
+TEST(Pipeline, ARobotNeverSeenIsLostAndNotMadeUp) {
+  Bench b;
+  auto config = b.config;
+  config[1].tag.id = 99;
+  vision::Pipeline p(b.camera, b.params(), config);
+  const auto& out = p.process(b.frame(0.0, 0), 0.0);
+  EXPECT_EQ(out.robots[1].status, vision::TrackStatus::Lost);
+  EXPECT_FALSE(out.robots[1].observed);
+  EXPECT_TRUE(out.robots[1].scan.empty());
+  EXPECT_EQ(out.robots[1].control.wheels.right, 0.0);
+  EXPECT_EQ(out.tags.unknown_ids, std::vector<int>{5});
+}
+
+TEST(Pipeline, TwoRobotsShowingOneIdAreReportedAndNeitherPoseIsUsed) {
+  Bench b;
+  b.robots[1].look.tag.id = 4;
+  auto config = b.config;
+  config.pop_back();
+  vision::Pipeline p(b.camera, b.params(), config);
+  const auto& out = p.process(b.frame(0.0, 0), 0.0);
+  EXPECT_EQ(out.tags.duplicated_ids, std::vector<int>{4});
+  EXPECT_TRUE(out.robots[0].duplicated);
+  EXPECT_EQ(out.robots[0].status, vision::TrackStatus::Lost);
+}
+
+TEST(Pipeline, BadFramesAreRefusedWithOneClearErrorAndOthersConverted) {
+  Bench b;
+  vision::Pipeline p(b.camera, b.params(), b.config);
+  auto message = [&](const cv::Mat& m, double t) {
+    try {
+      p.process(m, t);
+    } catch (const core::InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_EQ(message(cv::Mat(), 0.0), "frame: the image is empty");
+  EXPECT_EQ(message(cv::Mat(541, 960, CV_8UC3), 0.0), "frame: the image is 960x541 px but the calibration is for 960x540 px");
+  EXPECT_EQ(message(cv::Mat(540, 960, CV_32FC3), 0.0), "frame: expected 8 or 16 bits per channel");
+  EXPECT_EQ(message(cv::Mat(540, 960, CV_8UC2), 0.0), "frame: expected 1, 3 or 4 channels, got 2");
+  EXPECT_EQ(message(b.frame(0.0, 0), std::nan("")), "frame time: must be finite");
+  // Grey and 16-bit frames work: the tags are found in them.
+  cv::Mat grey, sixteen;
+  cv::cvtColor(b.frame(0.0, 0), grey, cv::COLOR_BGR2GRAY);
+  EXPECT_EQ(p.process(grey, 0.0).robots[0].status, vision::TrackStatus::Tracked);
+  b.frame(0.0, 0).convertTo(sixteen, CV_16UC3, 257.0);
+  EXPECT_EQ(p.process(sixteen, 0.1).robots[0].status, vision::TrackStatus::Tracked);
+  EXPECT_NE(message(b.frame(0.0, 0), 0.05).find("is not after the previous frame's"), std::string::npos);
+}
+
+TEST(Pipeline, RobotsSharingATagIdAreRefused) {
+  Bench b;
+  auto config = b.config;
+  config[1].tag.id = config[0].tag.id;
+  EXPECT_THROW(vision::Pipeline(b.camera, b.params(), config), core::InputError);
+  EXPECT_THROW(vision::Pipeline(b.camera, b.params(), {}), core::InputError);
+}

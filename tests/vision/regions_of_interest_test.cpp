@@ -1,0 +1,101 @@
+// Search windows around predicted tags: they hold the tag, do not overlap, and a tag found in a
+// window has the corners it has in the whole frame.
+#include "smbc/vision/regions_of_interest.hpp"
+
+#include <gtest/gtest.h>
+
+#include <opencv2/imgproc.hpp>
+
+#include "smbc/calibration/tag_family.hpp"
+#include "smbc/sim/renderer.hpp"
+
+using namespace smbc;
+using Eigen::Vector2d;
+
+namespace {
+
+calibration::CameraModel camera() {
+  calibration::OverheadRig rig;
+  rig.tilt = 0.2;
+  rig.target = {1.0, 1.0};
+  rig.distortion = {-0.15, 0.02, 0.0, 0.0, 0.0};
+  return calibration::CameraModel::from_rig(rig);
+}
+
+}  // namespace
+
+TEST(SearchWindow, HoldsTheTagWithItsMarginAndIsClippedToTheImage) {
+  const auto cam = camera();
+  vision::TagMount m;
+  vision::RoiParams p;
+  const control::Pose2 robot{1.2, 0.9, 0.7};
+  const cv::Rect w = vision::search_window(cam, robot, m, p);
+  ASSERT_FALSE(w.empty());
+  // Every corner of the square grown by the margin (0.08 + 2 * 0.06 m) is inside the window.
+  for (const auto& c : calibration::tag_corners(vision::tag_centre_of(robot, m), robot.yaw, 0.2, m.height)) {
+    const auto px = *cam.project(c);
+    EXPECT_TRUE(w.contains(cv::Point(static_cast<int>(px.x()), static_cast<int>(px.y()))));
+  }
+  // Not much more: 0.2 m is about 150 px here, plus 2 * 6 px of padding.
+  EXPECT_LT(w.width, 260);
+  // A robot at the image's edge gets a clipped window; one far outside, none.
+  const auto& k = cam.intrinsics();
+  const cv::Rect image(0, 0, k.width, k.height);
+  for (double x : {-0.7, -0.6, 2.5, 30.0}) {
+    const cv::Rect e = vision::search_window(cam, {x, 1.0, 0.0}, m, p);
+    EXPECT_EQ(e & image, e);
+  }
+  EXPECT_TRUE(vision::search_window(cam, {30.0, 1.0, 0.0}, m, p).empty());
+}
+
+TEST(MergeWindows, NoTwoOverlapAndEveryInputIsCovered) {
+  const std::vector<cv::Rect> in{{0, 0, 10, 10}, {5, 5, 10, 10}, {30, 30, 5, 5}, {14, 0, 20, 3}, {}, {100, 100, 4, 4}};
+  const auto out = vision::merge_windows(in);
+  for (std::size_t i = 0; i < out.size(); ++i)
+    for (std::size_t j = i + 1; j < out.size(); ++j) EXPECT_EQ((out[i] & out[j]).area(), 0);
+  for (const auto& r : in) {
+    if (r.empty()) continue;
+    EXPECT_TRUE(std::any_of(out.begin(), out.end(), [&](const cv::Rect& o) { return (o & r) == r; }));
+  }
+  // {0,0,10,10} and {5,5,10,10} merge into {0,0,15,15}, which then meets {14,0,20,3}: {0,0,34,15};
+  // {30,30,5,5} and {100,100,4,4} stay apart, the empty one is dropped.
+  EXPECT_EQ(out.size(), 3u);
+}
+
+TEST(DetectInWindows, FindsTheTagsTheWholeFrameFindsWithTheSameCorners) {
+  const auto cam = camera();
+  sim::RenderParams rp;
+  rp.noise_std = 1.0;
+  const sim::Renderer renderer(cam, rp);
+  std::vector<sim::RobotState> robots(3);
+  const double xs[] = {0.6, 1.0, 1.5};
+  for (int i = 0; i < 3; ++i) {
+    robots[i].pose = {xs[i], 1.0 + 0.2 * i, 0.5 * i};
+    robots[i].look.tag.id = 10 + i;
+  }
+  cv::Mat gray;
+  cv::cvtColor(renderer.render(sim::World{}, 0.0, robots, 0), gray, cv::COLOR_BGR2GRAY);
+  const calibration::TagDetector detector({.quad_decimate = 1.0});
+  const auto whole = detector.detect(gray);
+  ASSERT_EQ(whole.size(), 3u);
+  std::vector<cv::Rect> windows;
+  vision::TagMount m;
+  for (int i = 0; i < 3; ++i) {
+    m.id = 10 + i;
+    windows.push_back(vision::search_window(cam, robots[i].pose, m, {}));
+  }
+  const auto found = vision::detect_in_windows(detector, gray, vision::merge_windows(windows));
+  ASSERT_EQ(found.size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(found[i].id, whole[i].id);
+    for (int c = 0; c < 4; ++c) EXPECT_LT((found[i].corners[c] - whole[i].corners[c]).norm(), 0.05);
+  }
+  // Merging the same tags again adds nothing; a tag of another place is kept.
+  auto merged = found;
+  vision::merge_detections(merged, whole);
+  EXPECT_EQ(merged.size(), 3u);
+  auto moved = whole[0];
+  moved.centre += Vector2d(50, 0);
+  vision::merge_detections(merged, {moved});
+  EXPECT_EQ(merged.size(), 4u);
+}

@@ -1,0 +1,123 @@
+// The vision pipeline: one frame and its capture time in; per robot its status, pose, range scan,
+// command and controller trace out, with the frame's obstacle grid. It sees only the frame, the
+// calibration and the robots' config: the simulator (camera in the loop) and `smbc run` call it
+// the same way, and it never sees a simulator's truth. Per frame:
+//   1. The frame is checked (not empty, the calibration's size, 8 or 16 bits, grey or colour).
+//   2. Every tracked robot's tag is predicted to the frame's time; while all are tracked, their
+//      windows are searched at full resolution (regions_of_interest.hpp); a whole frame, with the
+//      detector's own decimation, is searched every roi.full_frame_every frames and whenever a
+//      robot is not tracked, its detections merged with the windows'. While a robot is lost the
+//      whole frame is searched at the windows' resolution: a robot that is lost stands still (its
+//      command is zero), and a small tag that decimation misses would be missed in every frame.
+//   3. Detections become robot observations (tag_observations.hpp), which update the trackers;
+//      a robot not observed is predicted, and lost after tracker.lost_after.
+//   4. Obstacles: colour classes, the robots' bodies masked out at their estimates, blobs
+//      projected onto the planes of their classes' heights, into the obstacle grid; with walls,
+//      its outermost cells too.
+//   5. Per robot: the pose is predicted to the time its command takes effect (t + latency), the
+//      other robots that are not lost enter a copy of the grid as discs, the range scan is read
+//      from it and the controller steps. A lost robot gets a zero command; the command is given
+//      to its tracker, which predicts with it until the next frame.
+#pragma once
+
+#include <memory>
+#include <opencv2/core.hpp>
+#include <string>
+#include <vector>
+
+#include "smbc/calibration/camera_model.hpp"
+#include "smbc/calibration/tag_detector.hpp"
+#include "smbc/control/controller.hpp"
+#include "smbc/core/grid.hpp"
+#include "smbc/core/ray_layout.hpp"
+#include "smbc/vision/obstacles.hpp"
+#include "smbc/vision/regions_of_interest.hpp"
+#include "smbc/vision/tag_observations.hpp"
+#include "smbc/vision/tracker.hpp"
+
+namespace smbc::vision {
+
+struct PipelineRobot {
+  std::string name;
+  TagMount tag;
+  control::RobotConfig config;
+  Eigen::Vector2d goal = Eigen::Vector2d::Zero();  // m
+};
+
+struct PipelineParams {
+  calibration::TagDetectorParams detector;  // for whole frames (its quad_decimate: 2)
+  TagFilter tags;
+  RoiParams roi;
+  ObstacleParams obstacles;
+  GridParams grid;
+  bool walls = true;          // the grid's edge is a wall (the arena's edge; a camera does not see a table's edge)
+  core::RayLayout sensor;
+  TrackerParams tracker;
+  control::ControllerParams controller;
+  double latency = 0.0;       // s, from a frame's capture to its command taking effect at the robot
+  double nominal_dt = 1.0 / 30.0;  // s, the control period of the first frame (later: the frames' interval)
+};
+
+// Throws core::InputError naming the field.
+void validate(const PipelineParams& params);
+
+struct RobotOutput {
+  TrackStatus status = TrackStatus::Lost;
+  bool observed = false;       // its tag was found in this frame and accepted by the tracker
+  bool duplicated = false;     // its id was seen more than once (no observation)
+  control::Pose2 observation;  // valid when observed
+  control::Pose2 pose;         // the estimate at the frame's time; valid unless lost
+  control::Pose2 command_pose; // the estimate at t + latency, from which the command was computed
+  std::vector<control::RangeReading> scan;
+  control::ControlOutput control;  // zero wheels when lost or at the goal
+};
+
+struct FrameOutput {
+  double t = 0.0;          // s, capture time
+  bool whole_frame = false;
+  std::vector<cv::Rect> windows;  // searched at full resolution
+  std::vector<calibration::TagDetection> detections;
+  TagObservations tags;
+  std::vector<ObstacleBlob> obstacles;
+  core::OccupancyGrid grid;  // the obstacles of this frame, without the robots
+  std::vector<RobotOutput> robots;  // in the order of the robots given
+};
+
+class Pipeline {
+ public:
+  // Throws core::InputError for bad parameters, an empty robot list or a repeated tag id.
+  Pipeline(const calibration::CameraModel& camera, const PipelineParams& params, std::vector<PipelineRobot> robots);
+  ~Pipeline();
+  Pipeline(const Pipeline&) = delete;
+  Pipeline& operator=(const Pipeline&) = delete;
+
+  // Steps 1-5. Throws core::InputError for a frame that cannot be used (step 1) or a time that is
+  // not finite or runs backwards; the pipeline's state is then unchanged.
+  const FrameOutput& process(const cv::Mat& frame, double t);
+
+  void set_goal(std::size_t robot, const Eigen::Vector2d& goal);
+  const std::vector<PipelineRobot>& robots() const { return robots_; }
+  const calibration::CameraModel& camera() const { return camera_; }
+  const PipelineParams& params() const { return params_; }
+
+ private:
+  void detect(const cv::Mat& gray, double t);
+  void find_obstacles_in(const cv::Mat& bgr);
+  void control_robots(double t, double dt);
+
+  calibration::CameraModel camera_;
+  PipelineParams params_;
+  std::vector<PipelineRobot> robots_;
+  std::vector<TagMount> mounts_;
+  std::vector<double> bearings_;
+  std::unique_ptr<calibration::TagDetector> whole_detector_, window_detector_;
+  std::vector<Tracker> trackers_;
+  std::vector<control::Controller> controllers_;
+  FrameOutput out_;
+  core::OccupancyGrid scan_grid_;  // per robot: out_.grid plus the other robots
+  cv::Mat ignore_;
+  long frames_ = 0;
+  double last_t_ = 0.0;
+};
+
+}  // namespace smbc::vision

@@ -1,0 +1,49 @@
+// Regions of interest: after a robot has been found, its tag is searched at full resolution in a
+// small window around where the tracker predicts it, instead of decimating the whole frame.
+// Decimation by 2 loses a third of 16 px tags (issue 8's measurements); a window of a few tag
+// sizes at decimation 1 finds them at a fraction of a full frame's cost.
+//   1. The window: the predicted tag square grown by `margin` on every side on the plane of the
+//      tag (it covers the quiet border, the prediction's error and the motion within the frame),
+//      projected with the camera model, its bounding box padded by pad_px and clipped to the image.
+//   2. Windows that overlap are merged into their bounding box until none do, so that no tag is
+//      searched twice and a tag on the seam between two windows is still whole in one.
+//   3. Each window is detected alone and its corners moved back into the image's pixels.
+#pragma once
+
+#include <opencv2/core.hpp>
+#include <span>
+#include <vector>
+
+#include "smbc/calibration/tag_detector.hpp"
+#include "smbc/vision/tag_pose.hpp"
+
+namespace smbc::vision {
+
+struct RoiParams {
+  bool enabled = true;        // false: every frame is searched whole
+  int full_frame_every = 30;  // frames; a whole frame at least this often (and whenever a robot is not tracked)
+  double margin = 0.06;       // m, added to each side of the tag square on its plane (step 1)
+  int pad_px = 6;             // px, added to each side of the window
+  double quad_decimate = 1.0; // libapriltag's decimation inside windows
+};
+
+// Throws core::InputError naming the field ("roi.margin: ...").
+void validate(const RoiParams& params);
+
+// Step 1; an empty rectangle when the tag is not in front of the camera or outside the image.
+cv::Rect search_window(const calibration::CameraModel& camera, const control::Pose2& robot, const TagMount& mount,
+                       const RoiParams& params);
+
+// Step 2.
+std::vector<cv::Rect> merge_windows(std::vector<cv::Rect> windows);
+
+// Step 3: the detections of every window, in the image's pixels (gray: the whole frame, CV_8UC1).
+std::vector<calibration::TagDetection> detect_in_windows(const calibration::TagDetector& detector, const cv::Mat& gray,
+                                                         std::span<const cv::Rect> windows);
+
+// The detections of `extra` added to `base`, less those that `base` already has (same id, centres
+// within 2 px: the same tag found twice), sorted by id.
+void merge_detections(std::vector<calibration::TagDetection>& base,
+                      const std::vector<calibration::TagDetection>& extra);
+
+}  // namespace smbc::vision

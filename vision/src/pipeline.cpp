@@ -1,0 +1,190 @@
+#include "smbc/vision/pipeline.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+#include <set>
+
+#include "smbc/core/input_error.hpp"
+#include "smbc/vision/range_scan.hpp"
+
+namespace smbc::vision {
+
+namespace {
+
+std::string size_text(int w, int h) { return std::to_string(w) + "x" + std::to_string(h); }
+
+// Step 1: the frame as 8-bit BGR and grey.
+void normalise(const cv::Mat& frame, const calibration::Intrinsics& k, cv::Mat& bgr, cv::Mat& gray) {
+  if (frame.empty()) core::fail_input("frame: the image is empty");
+  if (frame.cols != k.width || frame.rows != k.height)
+    core::fail_input("frame: the image is " + size_text(frame.cols, frame.rows) + " px but the calibration is for " +
+                     size_text(k.width, k.height) + " px");
+  cv::Mat eight;
+  if (frame.depth() == CV_8U) {
+    eight = frame;
+  } else if (frame.depth() == CV_16U) {
+    frame.convertTo(eight, CV_8U, 1.0 / 257.0);
+  } else {
+    core::fail_input("frame: expected 8 or 16 bits per channel");
+  }
+  switch (eight.channels()) {
+    case 1:
+      gray = eight;
+      cv::cvtColor(eight, bgr, cv::COLOR_GRAY2BGR);
+      break;
+    case 3:
+      bgr = eight;
+      cv::cvtColor(eight, gray, cv::COLOR_BGR2GRAY);
+      break;
+    case 4:
+      cv::cvtColor(eight, bgr, cv::COLOR_BGRA2BGR);
+      cv::cvtColor(bgr, gray, cv::COLOR_BGR2GRAY);
+      break;
+    default:
+      core::fail_input("frame: expected 1, 3 or 4 channels, got " + std::to_string(eight.channels()));
+  }
+}
+
+}  // namespace
+
+void validate(const PipelineParams& p) {
+  validate(p.tags);
+  validate(p.roi);
+  validate(p.obstacles);
+  validate(p.grid);
+  try {
+    core::validate(p.sensor);
+  } catch (const core::InputError& e) {
+    throw e.prefixed("sensor.");
+  }
+  validate(p.tracker);
+  if (!(p.latency >= 0.0 && p.latency < 1.0)) throw core::InputError::quantity("latency", "must be in [0, 1) s");
+  if (!(p.nominal_dt > 0.0 && p.nominal_dt < 1.0)) throw core::InputError::quantity("nominal_dt", "must be in (0, 1) s");
+}
+
+Pipeline::Pipeline(const calibration::CameraModel& camera, const PipelineParams& params,
+                   std::vector<PipelineRobot> robots)
+    : camera_(camera), params_(params), robots_(std::move(robots)) {
+  validate(params_);
+  if (robots_.empty()) core::fail_input("the pipeline needs at least one robot");
+  std::set<int> ids;
+  for (std::size_t i = 0; i < robots_.size(); ++i) {
+    const auto& r = robots_[i];
+    if (!ids.insert(r.tag.id).second)
+      throw core::InputError::quantity("robots[" + std::to_string(i) + "].tag.id",
+                                       "tag id " + std::to_string(r.tag.id) + " is already another robot's");
+    control::validate(params_.controller, r.config);
+    mounts_.push_back(r.tag);
+    trackers_.emplace_back(params_.tracker, r.config.axle_length);
+    controllers_.emplace_back(params_.controller, r.config);
+  }
+  bearings_ = core::ray_bearings(params_.sensor);
+  whole_detector_ = std::make_unique<calibration::TagDetector>(params_.detector);
+  calibration::TagDetectorParams window = params_.detector;
+  window.quad_decimate = params_.roi.quad_decimate;
+  window_detector_ = std::make_unique<calibration::TagDetector>(window);
+  out_.robots.resize(robots_.size());
+}
+
+Pipeline::~Pipeline() = default;
+
+void Pipeline::set_goal(std::size_t robot, const Eigen::Vector2d& goal) {
+  robots_.at(robot).goal = goal;
+  controllers_[robot].reset();
+}
+
+const FrameOutput& Pipeline::process(const cv::Mat& frame, double t) {
+  if (!std::isfinite(t)) core::fail_input("frame time: must be finite");
+  if (frames_ > 0 && t <= last_t_)
+    core::fail_input("frame time: " + std::to_string(t) + " s is not after the previous frame's " +
+                     std::to_string(last_t_) + " s");
+  cv::Mat bgr, gray;
+  normalise(frame, camera_.intrinsics(), bgr, gray);
+  const double dt = frames_ > 0 ? t - last_t_ : params_.nominal_dt;
+  out_.t = t;
+  detect(gray, t);
+  find_obstacles_in(bgr);
+  control_robots(t, dt);
+  ++frames_;
+  last_t_ = t;
+  return out_;
+}
+
+// Steps 2-3.
+void Pipeline::detect(const cv::Mat& gray, double t) {
+  const std::size_t n = robots_.size();
+  bool all_tracked = params_.roi.enabled, any_lost = false;
+  out_.windows.clear();
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto predicted = trackers_[i].predict(t);
+    if (!predicted || trackers_[i].status(t) != TrackStatus::Tracked) all_tracked = false;
+    any_lost |= !predicted;
+    if (params_.roi.enabled && predicted)
+      out_.windows.push_back(search_window(camera_, *predicted, mounts_[i], params_.roi));
+  }
+  out_.windows = merge_windows(std::move(out_.windows));
+  out_.whole_frame = !all_tracked || frames_ % params_.roi.full_frame_every == 0;
+  out_.detections = detect_in_windows(*window_detector_, gray, out_.windows);
+  if (out_.whole_frame)
+    merge_detections(out_.detections, (any_lost ? window_detector_ : whole_detector_)->detect(gray));
+  out_.tags = observe_tags(out_.detections, camera_, mounts_, params_.tags);
+  for (std::size_t i = 0; i < n; ++i) {
+    const RobotObservation& o = out_.tags.robots[i];
+    RobotOutput& r = out_.robots[i];
+    r.duplicated = o.duplicated;
+    r.observed = o.seen && trackers_[i].observe(t, o.pose);
+    if (o.seen) r.observation = o.pose;
+    if (!o.seen) trackers_[i].miss(t);
+    r.status = trackers_[i].status(t);
+    const auto pose = trackers_[i].predict(t);
+    r.pose = pose.value_or(control::Pose2{});
+  }
+}
+
+// Step 4.
+void Pipeline::find_obstacles_in(const cv::Mat& bgr) {
+  ignore_ = cv::Mat::zeros(bgr.size(), CV_8UC1);
+  for (std::size_t i = 0; i < robots_.size(); ++i)
+    if (out_.robots[i].status != TrackStatus::Lost)
+      mask_cylinder(ignore_, camera_, out_.robots[i].pose.position(), robots_[i].config.body_radius,
+                    robots_[i].tag.height);
+  const cv::Mat labels = classify_colours(bgr, params_.obstacles.classes);
+  out_.obstacles = find_obstacles(labels, ignore_, camera_, params_.obstacles);
+  out_.grid = obstacle_grid(out_.obstacles, params_.grid);
+  if (params_.walls) {
+    core::OccupancyGrid& g = out_.grid;
+    for (int c = 0; c < g.width; ++c) {
+      g.set(c, 0, true);
+      g.set(c, g.height - 1, true);
+    }
+    for (int r = 0; r < g.height; ++r) {
+      g.set(0, r, true);
+      g.set(g.width - 1, r, true);
+    }
+  }
+}
+
+// Step 5.
+void Pipeline::control_robots(double t, double dt) {
+  const double t_cmd = t + params_.latency;
+  const std::size_t n = robots_.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    RobotOutput& r = out_.robots[i];
+    const auto pose = trackers_[i].predict(t_cmd);
+    r.command_pose = pose.value_or(control::Pose2{});
+    if (pose) {
+      scan_grid_ = out_.grid;
+      for (std::size_t j = 0; j < n; ++j)
+        if (j != i && out_.robots[j].status != TrackStatus::Lost)
+          add_disc(scan_grid_, out_.robots[j].pose.position(), robots_[j].config.body_radius);
+      scan_grid(scan_grid_, *pose, bearings_, params_.sensor.max_range, r.scan);
+    } else {
+      r.scan.clear();
+    }
+    r.control = controllers_[i].step({t_cmd, dt, r.command_pose, pose.has_value(), robots_[i].goal, r.scan});
+    trackers_[i].command(t_cmd, r.control.wheels);
+  }
+}
+
+}  // namespace smbc::vision

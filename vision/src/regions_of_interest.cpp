@@ -1,0 +1,85 @@
+#include "smbc/vision/regions_of_interest.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "smbc/calibration/tag_family.hpp"
+#include "smbc/core/input_error.hpp"
+
+namespace smbc::vision {
+
+void validate(const RoiParams& p) {
+  if (p.full_frame_every < 1)
+    throw core::InputError::quantity("roi.full_frame_every", "must be at least 1, got " + std::to_string(p.full_frame_every));
+  if (!(p.margin >= 0.0) || !std::isfinite(p.margin))
+    throw core::InputError::quantity("roi.margin", "must be a non-negative number");
+  if (p.pad_px < 0) throw core::InputError::quantity("roi.pad_px", "must not be negative");
+  if (!(p.quad_decimate >= 1.0)) throw core::InputError::quantity("roi.quad_decimate", "must be at least 1");
+}
+
+cv::Rect search_window(const calibration::CameraModel& camera, const control::Pose2& robot, const TagMount& mount,
+                       const RoiParams& params) {
+  const auto corners = calibration::tag_corners(tag_centre_of(robot, mount), robot.yaw + mount.yaw,
+                                                mount.size + 2.0 * params.margin, mount.height);
+  double umin = INFINITY, vmin = INFINITY, umax = -INFINITY, vmax = -INFINITY;
+  for (const auto& c : corners) {
+    const auto px = camera.project(c);
+    if (!px || !px->allFinite()) return {};
+    umin = std::min(umin, px->x());
+    umax = std::max(umax, px->x());
+    vmin = std::min(vmin, px->y());
+    vmax = std::max(vmax, px->y());
+  }
+  const auto& k = camera.intrinsics();
+  const double lo_u = std::max(0.0, std::floor(umin) - params.pad_px);
+  const double lo_v = std::max(0.0, std::floor(vmin) - params.pad_px);
+  const double hi_u = std::min<double>(k.width, std::ceil(umax) + 1 + params.pad_px);
+  const double hi_v = std::min<double>(k.height, std::ceil(vmax) + 1 + params.pad_px);
+  if (hi_u <= lo_u || hi_v <= lo_v) return {};
+  return {static_cast<int>(lo_u), static_cast<int>(lo_v), static_cast<int>(hi_u - lo_u), static_cast<int>(hi_v - lo_v)};
+}
+
+std::vector<cv::Rect> merge_windows(std::vector<cv::Rect> windows) {
+  std::erase_if(windows, [](const cv::Rect& r) { return r.empty(); });
+  for (bool merged = true; merged;) {
+    merged = false;
+    for (std::size_t i = 0; i < windows.size() && !merged; ++i)
+      for (std::size_t j = i + 1; j < windows.size(); ++j)
+        if ((windows[i] & windows[j]).area() > 0) {
+          windows[i] |= windows[j];
+          windows.erase(windows.begin() + static_cast<std::ptrdiff_t>(j));
+          merged = true;
+          break;
+        }
+  }
+  return windows;
+}
+
+std::vector<calibration::TagDetection> detect_in_windows(const calibration::TagDetector& detector, const cv::Mat& gray,
+                                                         std::span<const cv::Rect> windows) {
+  std::vector<calibration::TagDetection> out;
+  for (const cv::Rect& w : windows) {
+    const Eigen::Vector2d offset(w.x, w.y);
+    for (auto d : detector.detect(gray(w))) {
+      for (auto& c : d.corners) c += offset;
+      d.centre += offset;
+      out.push_back(d);
+    }
+  }
+  std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.id < b.id; });
+  return out;
+}
+
+void merge_detections(std::vector<calibration::TagDetection>& base,
+                      const std::vector<calibration::TagDetection>& extra) {
+  const std::size_t n = base.size();
+  for (const auto& e : extra) {
+    const bool known = std::any_of(base.begin(), base.begin() + static_cast<std::ptrdiff_t>(n), [&](const auto& b) {
+      return b.id == e.id && (b.centre - e.centre).norm() < 2.0;
+    });
+    if (!known) base.push_back(e);
+  }
+  std::stable_sort(base.begin(), base.end(), [](const auto& a, const auto& b) { return a.id < b.id; });
+}
+
+}  // namespace smbc::vision
