@@ -172,14 +172,15 @@ nlohmann::json CameraLoop::summary() const {
   j["yaw_rmse_deg"] = or_null(estimated_ ? core::rad_to_deg(std::sqrt(sq_yaw_ / estimated_)) : nan);
   j["detection_rate"] = or_null(visible_ ? static_cast<double>(found_) / visible_ : nan);
   j["fully_visible_tags"] = visible_;
-  double p95 = nan;
-  if (!range_errors_.empty()) {
+  auto percentile = [&](double q) {
+    if (range_errors_.empty()) return nan;
     std::vector<double> e = range_errors_;
-    const auto k = static_cast<std::ptrdiff_t>(std::ceil(0.95 * e.size())) - 1;
+    const auto k = static_cast<std::ptrdiff_t>(std::ceil(q * static_cast<double>(e.size()))) - 1;
     std::nth_element(e.begin(), e.begin() + k, e.end());
-    p95 = e[static_cast<std::size_t>(k)];
-  }
-  j["range_error_p95_m"] = or_null(p95);
+    return e[static_cast<std::size_t>(k)];
+  };
+  j["range_error_p50_m"] = or_null(percentile(0.5));
+  j["range_error_p95_m"] = or_null(percentile(0.95));
   j["range_readings"] = range_errors_.size();
   return j;
 }

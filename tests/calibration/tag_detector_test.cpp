@@ -160,7 +160,7 @@ TEST(TagDetector, DoorsSampleVideoAgreesWithGroundTruth) {
     std::vector<double> v;
     std::stringstream ss(line);
     for (std::string c; std::getline(ss, c, ',');) v.push_back(std::stod(c));
-    ASSERT_EQ(v.size(), 15u);
+    ASSERT_EQ(v.size(), 17u);
     const auto dets = detector.detect(frame);
     const auto it =
         std::find_if(dets.begin(), dets.end(), [&](const auto& d) { return d.id == static_cast<int>(v[3]); });

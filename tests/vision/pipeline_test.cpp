@@ -4,11 +4,17 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
+#include <iostream>
 #include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+#include <sstream>
 
 #include "smbc/core/angle.hpp"
 #include "smbc/core/input_error.hpp"
 #include "smbc/sim/renderer.hpp"
+#include "smbc/sim/scenario.hpp"
 
 using namespace smbc;
 using Eigen::Vector2d;
@@ -200,4 +206,64 @@ TEST(Pipeline, RobotsSharingATagIdAreRefused) {
   config[1].tag.id = config[0].tag.id;
   EXPECT_THROW(vision::Pipeline(b.camera, b.params(), config), core::InputError);
   EXPECT_THROW(vision::Pipeline(b.camera, b.params(), {}), core::InputError);
+}
+
+// The recorded sample (datasets/samples/doors: H.264, 1280x720, 12 px tags): every frame through
+// the pipeline, scored against groundtruth.csv (poses at mid-exposure, visible fraction). The
+// figures are printed for the README.
+TEST(PipelineOnTheSample, FindsTheRobotInEveryFrameWithinAMillimetre) {
+  const std::filesystem::path dir = std::filesystem::path(SMBC_SOURCE_DIR) / "datasets/samples/doors";
+  const auto camera = calibration::load_camera_yaml(dir / "camera.yaml");
+  const auto robots_file = sim::load_robots_yaml(dir / "robots.yaml");
+  std::vector<vision::PipelineRobot> robots;
+  for (const auto& r : robots_file.robots) {
+    const auto& t = r.look.tag;
+    robots.push_back({r.name, {t.id, t.size, t.offset, t.yaw, r.look.height}, r.config, r.goal});
+  }
+  vision::PipelineParams params;
+  params.controller = robots_file.controller;
+  params.grid = {0.01, 0.0, 0.0, 6.0, 4.0};
+  params.robots_follow_commands = false;  // recorded: the robot drove by the simulator's commands
+  vision::Pipeline pipeline(camera, params, robots);
+  cv::VideoCapture video((dir / "doors.mp4").string(), cv::CAP_FFMPEG);
+  ASSERT_TRUE(video.isOpened());
+  std::ifstream gt(dir / "groundtruth.csv");
+  std::string line;
+  std::getline(gt, line);
+  int frames = 0, visible = 0, found = 0, tracked = 0, observed = 0;
+  double sq = 0.0, sq_yaw = 0.0, sq_obs = 0.0, sq_obs_yaw = 0.0;
+  cv::Mat frame;
+  while (video.read(frame) && std::getline(gt, line)) {
+    std::vector<double> v;
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');) v.push_back(std::stod(c));
+    ASSERT_EQ(v.size(), 17u);
+    const auto& out = pipeline.process(frame, v[15]).robots[0];  // t_pose: mid-exposure
+    ++frames;
+    if (v[16] == 1.0) {
+      ++visible;
+      found += out.observed;
+    }
+    if (out.observed) {
+      ++observed;
+      sq_obs += std::pow(out.observation.x - v[4], 2) + std::pow(out.observation.y - v[5], 2);
+      sq_obs_yaw += std::pow(core::wrap_angle(out.observation.yaw - v[6]), 2);
+    }
+    if (out.status == vision::TrackStatus::Lost) continue;
+    ++tracked;
+    sq += std::pow(out.pose.x - v[4], 2) + std::pow(out.pose.y - v[5], 2);
+    sq_yaw += std::pow(core::wrap_angle(out.pose.yaw - v[6]), 2);
+  }
+  const double rmse = std::sqrt(sq / tracked), yaw_rmse = core::rad_to_deg(std::sqrt(sq_yaw / tracked));
+  std::cout << "sample: " << found << "/" << visible << " fully visible tags found, " << tracked << "/" << frames
+            << " frames tracked, position RMSE " << rmse * 1e3 << " mm, yaw RMSE " << yaw_rmse
+            << " deg (the tags alone: " << std::sqrt(sq_obs / observed) * 1e3 << " mm, "
+            << core::rad_to_deg(std::sqrt(sq_obs_yaw / observed)) << " deg)\n";
+  EXPECT_EQ(frames, 301);
+  EXPECT_EQ(visible, 301);
+  EXPECT_GE(found, 300);
+  EXPECT_LT(rmse, 1e-3);
+  // The sample's tags are 12 px wide, and H.264 moves their corners: 0.39 deg here, against 0.28 deg
+  // on the same scenario's uncompressed frames (smbc sim --camera, README).
+  EXPECT_LT(yaw_rmse, 0.45);
 }

@@ -5,6 +5,7 @@
 #include <opencv2/imgproc.hpp>
 #include <set>
 
+#include "smbc/core/angle.hpp"
 #include "smbc/core/input_error.hpp"
 #include "smbc/vision/range_scan.hpp"
 
@@ -85,6 +86,8 @@ Pipeline::Pipeline(const calibration::CameraModel& camera, const PipelineParams&
   window.quad_decimate = params_.roi.quad_decimate;
   window_detector_ = std::make_unique<calibration::TagDetector>(window);
   out_.robots.resize(robots_.size());
+  last_seen_.resize(robots_.size());
+  seen_before_.resize(robots_.size());
 }
 
 Pipeline::~Pipeline() = default;
@@ -134,6 +137,10 @@ void Pipeline::detect(const cv::Mat& gray, double t) {
     RobotOutput& r = out_.robots[i];
     r.duplicated = o.duplicated;
     r.observed = o.seen && trackers_[i].observe(t, o.pose);
+    if (r.observed) {
+      seen_before_[i] = last_seen_[i];
+      last_seen_[i] = Seen{t, o.pose};
+    }
     if (o.seen) r.observation = o.pose;
     if (!o.seen) trackers_[i].miss(t);
     r.status = trackers_[i].status(t);
@@ -183,7 +190,18 @@ void Pipeline::control_robots(double t, double dt) {
       r.scan.clear();
     }
     r.control = controllers_[i].step({t_cmd, dt, r.command_pose, pose.has_value(), robots_[i].goal, r.scan});
-    trackers_[i].command(t_cmd, r.control.wheels);
+    if (params_.robots_follow_commands) {
+      trackers_[i].command(t_cmd, r.control.wheels);
+    } else if (r.observed && seen_before_[i]) {
+      // The body velocity of the last two observations (eq. 1 inverted: v_R,L = v +- omega L / 2).
+      const Seen& a = *seen_before_[i];
+      const Seen& b = *last_seen_[i];
+      const double span = b.t - a.t;
+      const Eigen::Vector2d step = b.pose.position() - a.pose.position();
+      const double v = step.dot(Eigen::Vector2d(std::cos(b.pose.yaw), std::sin(b.pose.yaw))) / span;
+      const double half = core::wrap_angle(b.pose.yaw - a.pose.yaw) / span * robots_[i].config.axle_length / 2.0;
+      trackers_[i].command(t, {v + half, v - half});
+    }
   }
 }
 

@@ -24,4 +24,4 @@ camera_from_world_translation: !!opencv-matrix
    rows: 3
    cols: 1
    dt: d
-   data: [ -3., 2., 2.6000000000000001e+00 ]
+   data: [ -3., 2., 3. ]

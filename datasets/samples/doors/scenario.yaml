@@ -16,7 +16,7 @@ obstacles:
 robot: {axle_length: 0.2, wheel_radius: 0.03, body_radius: 0.1, max_wheel_speed: 0.4, max_wheel_accel: 2.0}
 sensor: {rays: 16, fov_deg: 360, max_range: 0.8}
 controller: {type: smc, v_max: 0.3}
-camera: {height: 2.6, tilt_deg: 0, hfov_deg: 100, width: 1280, height_px: 720, distortion: [-0.08, 0.01, 0, 0, 0]}
+camera: {height: 3.0, tilt_deg: 0, hfov_deg: 100, width: 1280, height_px: 720, distortion: [-0.08, 0.01, 0, 0, 0]}
 render: {noise_std: 2.0, light_gradient: 0.15, vignetting: 0.2}
 floor_tags: ../../calibration/floor.yaml
 robots:

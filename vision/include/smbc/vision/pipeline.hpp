@@ -17,7 +17,8 @@
 //   5. Per robot: the pose is predicted to the time its command takes effect (t + latency), the
 //      other robots that are not lost enter a copy of the grid as discs, the range scan is read
 //      from it and the controller steps. A lost robot gets a zero command; the command is given
-//      to its tracker, which predicts with it until the next frame.
+//      to its tracker, which predicts with it until the next frame (or, for recorded video, the
+//      robot's velocity between its last two observations).
 #pragma once
 
 #include <memory>
@@ -55,6 +56,9 @@ struct PipelineParams {
   TrackerParams tracker;
   control::ControllerParams controller;
   double latency = 0.0;       // s, from a frame's capture to its command taking effect at the robot
+  // false for recorded video: the robots in it never got these commands, so the trackers predict
+  // with the velocity of each robot's last two observations instead.
+  bool robots_follow_commands = true;
   double nominal_dt = 1.0 / 30.0;  // s, the control period of the first frame (later: the frames' interval)
 };
 
@@ -113,6 +117,11 @@ class Pipeline {
   std::unique_ptr<calibration::TagDetector> whole_detector_, window_detector_;
   std::vector<Tracker> trackers_;
   std::vector<control::Controller> controllers_;
+  struct Seen {
+    double t = 0.0;
+    control::Pose2 pose;
+  };
+  std::vector<std::optional<Seen>> last_seen_, seen_before_;  // per robot, for !robots_follow_commands
   FrameOutput out_;
   core::OccupancyGrid scan_grid_;  // per robot: out_.grid plus the other robots
   cv::Mat ignore_;
