@@ -51,6 +51,7 @@ class CameraLoop {
   void operator()(const sim::Simulation& sim, std::vector<sim::SourcedCommand>& out);
 
   const std::vector<RobotEstimate>& estimates() const { return estimates_; }
+  const calibration::CameraModel& camera() const { return camera_; }
   // pose_rmse_m, yaw_rmse_deg, detection_rate, range_error_p95_m, frames, and their counts.
   nlohmann::json summary() const;
 

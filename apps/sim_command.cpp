@@ -17,6 +17,7 @@
 #include "smbc/sim/simulation.hpp"
 #include "smbc/sim/sweep.hpp"
 #include "smbc/sim/tick_log.hpp"
+#include "smbc/sim/visibility.hpp"
 #include "smbc/sim/trajectory_plot.hpp"
 
 namespace smbc::apps {
@@ -82,7 +83,11 @@ std::vector<std::string> estimate_cells(const RobotEstimate& e) {
 sim::SimResult run_and_write(const sim::Scenario& sc, const std::filesystem::path& dir,
                              const std::optional<CameraLoopParams>& camera) {
   std::unique_ptr<CameraLoop> loop;
-  if (camera) loop = std::make_unique<CameraLoop>(sc, *camera);  // bad input is refused before any output
+  if (camera) {
+    loop = std::make_unique<CameraLoop>(sc, *camera);  // bad input is refused before any output
+    if (const auto problem = sim::camera_coverage_problem(sc, loop->camera()))
+      std::cerr << "smbc: warning: " << sc.source << ": " << *problem << "; a robot out of view is lost and stops\n";
+  }
   make_output_dir(dir);
   AtomicFile log(dir / "log.csv");
   std::ostream& csv = log.stream();

@@ -2,27 +2,36 @@
 # the module under test and only what its tests use (the renderer gives the calibration and
 # vision tests their ground truth).
 #
-# CTest runs one process per test suite (TEST(Suite, ...)), not per test: starting a binary that
-# links OpenCV's codecs costs about 0.2 s, which one process per test paid 285 times. The suites are
-# read from the sources at configure time; MODULE.every_test_in_a_suite fails if a test of the
-# binary is in no suite's filter (it runs the binary with all suites filtered out: 0 tests).
+# CTest runs one process per test file (the suites it holds: TEST(Suite, ...)), not per test or per
+# suite: starting a binary that links OpenCV's video I/O costs about 0.3 s of CPU (the dynamic
+# linker binds some 250 libraries), which one process per suite paid about 80 times. Each entry's
+# COST is its file's length, so that a fresh build, with no timings yet, starts the long files
+# (the end-to-end runs of the apps) first. The suites are read from the sources at configure
+# time; MODULE.every_test_in_a_suite fails if a test of the binary is in no file's filter (it runs
+# the binary with all those filtered out: 0 tests).
 function(smbc_add_test_suites target module)
-  set(suites)
+  set(all)
   foreach(src IN LISTS ARGN)
     set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${src})
     file(STRINGS ${src} lines REGEX "^(TEST|TEST_F|TEST_P)\\([A-Za-z0-9_]+,")
+    set(filter)
     foreach(line IN LISTS lines)
       string(REGEX REPLACE "^[A-Z_]+\\(([A-Za-z0-9_]+),.*" "\\1" suite "${line}")
-      list(APPEND suites ${suite})
+      # Parameterised suites are named PREFIX/Suite.Test/PARAM.
+      list(APPEND filter ${suite}.* */${suite}.*)
     endforeach()
-  endforeach()
-  list(REMOVE_DUPLICATES suites)
-  set(all)
-  foreach(suite IN LISTS suites)
-    # Parameterised suites are named PREFIX/Suite.Test/PARAM.
-    add_test(NAME ${module}.${suite} COMMAND ${target} --gtest_filter=${suite}.*:*/${suite}.*)
-    set_tests_properties(${module}.${suite} PROPERTIES LABELS ${module})
-    list(APPEND all ${suite}.* */${suite}.*)
+    list(REMOVE_DUPLICATES filter)
+    if(NOT filter)
+      continue()
+    endif()
+    list(APPEND all ${filter})
+    get_filename_component(stem ${src} NAME_WE)
+    string(REGEX REPLACE "_test$" "" stem "${stem}")
+    list(JOIN filter ":" joined)
+    file(STRINGS ${src} source_lines)
+    list(LENGTH source_lines cost)
+    add_test(NAME ${module}.${stem} COMMAND ${target} --gtest_filter=${joined})
+    set_tests_properties(${module}.${stem} PROPERTIES LABELS ${module} COST ${cost})
   endforeach()
   list(JOIN all ":" all)
   add_test(NAME ${module}.every_test_in_a_suite COMMAND ${target} --gtest_filter=-${all})

@@ -485,8 +485,11 @@ calibration::CameraModel scenario_camera(const Scenario& s, std::optional<cv::Si
       rig.height_px = size->height;
     }
     if (!s.camera_rig) {
+      // The margin holds on the plane of the highest robot top, where the tags are.
+      double top = 0.0;
+      for (const auto& r : s.robots) top = std::max(top, r.look.height);
       const double tan_h = std::tan(rig.hfov / 2.0), tan_v = tan_h * rig.height_px / rig.width;
-      rig.height = std::max(1.05 * (a.xmax - a.xmin) / 2.0 / tan_h, 1.05 * (a.ymax - a.ymin) / 2.0 / tan_v);
+      rig.height = top + std::max(1.05 * (a.xmax - a.xmin) / 2.0 / tan_h, 1.05 * (a.ymax - a.ymin) / 2.0 / tan_v);
     }
     return calibration::CameraModel::from_rig(rig);
   } catch (const core::InputError& e) {

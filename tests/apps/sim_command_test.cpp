@@ -174,6 +174,72 @@ TEST(SimCommand, DoorsWritesLogSummaryAndPlot) {
   EXPECT_EQ(entries(out).size(), 3u) << join(entries(out));
 }
 
+// Camera in the loop: a small arena filmed straight down, one box in the way. The robot reaches its
+// goal driven only by the pipeline; log.csv gains the estimate's columns and summary.json the
+// camera's scores.
+TEST(SimCommand, CameraInTheLoopDrivesTheRobotFromRenderedFrames) {
+  TempDir tmp;
+  const fs::path scen = tmp.path() / "small.yaml";
+  write_text(scen,
+             "name: small\n"
+             "duration: 12\n"
+             "arena: {xmin: 0, ymin: 0, xmax: 2.4, ymax: 2.0}\n"
+             "camera: {height: 1.75, hfov_deg: 80, width: 800, height_px: 600, target: [1.2, 1.0]}\n"
+             "obstacles:\n"
+             "  - {type: box, x: 1.2, y: 0.85, size_x: 0.15, size_y: 0.2}\n"
+             "robots:\n"
+             "  - name: a\n"
+             "    start: {x: 0.4, y: 1.0, yaw_deg: 0}\n"
+             "    goal: {x: 2.0, y: 1.0}\n");
+  const fs::path out = tmp.path() / "out";
+  const RunResult r = run("sim " + quote(scen.string()) + " --camera --latency 0.05 --out " + quote(out.string()));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+  const nlohmann::json s = read_json(out / "summary.json");
+  EXPECT_TRUE(s["all_reached"].get<bool>());
+  EXPECT_FALSE(s["any_collision"].get<bool>());
+  const auto& c = s["camera"];
+  EXPECT_EQ(c["latency_s"].get<double>(), 0.05);
+  EXPECT_GT(c["frames"].get<int>(), 30);
+  EXPECT_LT(c["pose_rmse_m"].get<double>(), 1e-3);
+  EXPECT_LT(c["yaw_rmse_deg"].get<double>(), 0.5);
+  EXPECT_GE(c["detection_rate"].get<double>(), 0.99);
+  // Half the rays within a 1 cm cell of the exact sensor; rays that graze the box's edges differ
+  // more (the grid marks every cell an edge touches), so p95 is not bounded here.
+  EXPECT_LT(c["range_error_p50_m"].get<double>(), 0.02);
+  EXPECT_GT(c["range_readings"].get<int>(), 0);
+
+  std::ifstream log(out / "log.csv");
+  std::string line;
+  std::getline(log, line);
+  EXPECT_EQ(line, std::string(kHeader) + ",est_t,est_status,est_x,est_y,est_yaw,est_error_m,est_yaw_error_deg");
+  int tracked = 0, rows = 0;
+  while (std::getline(log, line)) {
+    ++rows;
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    for (std::string cell; std::getline(ss, cell, ',');) cells.push_back(cell);
+    if (line.back() == ',') cells.emplace_back();
+    ASSERT_EQ(cells.size(), kColumns + 7) << line;
+    const std::string& status = cells[kColumns + 1];
+    ASSERT_TRUE(status == "tracked" || status == "predicted" || status == "lost") << line;
+    if (status == "tracked") {
+      ++tracked;
+      EXPECT_LT(std::stod(cells[kColumns + 5]), 3e-3) << line;  // est_error_m
+    }
+    // Before the first frame's command the wheels are zero.
+    EXPECT_TRUE(rows > 1 || std::stod(cells[V_R]) == 0.0) << line;
+  }
+  EXPECT_GT(tracked, rows * 9 / 10);
+}
+
+TEST(SimCommand, CameraOptionsNeedTheCamera) {
+  TempDir tmp;
+  const RunResult r = run(sim_args("doors.yaml", tmp.path() / "out", "--latency 0.1"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--latency"), std::string::npos) << r.err;
+}
+
 TEST(SimCommand, SameSeedSameLog) {
   TempDir tmp;
   const RunResult a = run(sim_args("moving.yaml", tmp.path() / "a"));

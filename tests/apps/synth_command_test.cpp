@@ -496,16 +496,16 @@ TEST(SynthCommand, BadArguments) {
       {"--duration nan", {"--duration"}},
       {"--controller pid", {"--controller", "pid"}},
   };
-  for (const Case& c : cases) {
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    const Case& c = cases[i];
     SCOPED_TRACE(c.extra);
     TempDir tmp;
-    const fs::path o = tmp.path() / "out";
+    // Into a new folder, or (every other case: each launch costs 0.3 s) an existing, empty one,
+    // which stays empty.
+    const fs::path o = tmp.path() / (i % 2 == 0 ? "out" : "existing");
+    if (i % 2 == 1) fs::create_directory(o);
     expect_bad_input(run(synth_args(kDoors, o, "--duration 1 " + c.extra)), o, c.needles);
     EXPECT_EQ(entries(tmp.path()).size(), fs::exists(o) ? 1u : 0u) << join(entries(tmp.path()));
-    // The same into an existing, empty folder: it stays empty.
-    const fs::path existing = tmp.path() / "existing";
-    fs::create_directory(existing);
-    expect_bad_input(run(synth_args(kDoors, existing, "--duration 1 " + c.extra)), existing, c.needles);
   }
 }
 

@@ -25,12 +25,12 @@ std::vector<sim::RobotState> one_robot_at(double x, double y) {
 
 }  // namespace
 
-TEST(TagVisibleFraction, AWholeTagInViewWithNothingInTheWayIsOne) {
+TEST(Visibility, AWholeTagInViewWithNothingInTheWayIsOne) {
   const auto cam = straight_down_over(1.0, 1.0);
   EXPECT_EQ(sim::tag_visible_fraction(cam, sim::World{}, 0.0, one_robot_at(1.2, 0.9), 0), 1.0);
 }
 
-TEST(TagVisibleFraction, ATagAcrossTheImageBorderIsPartlySeen) {
+TEST(Visibility, ATagAcrossTheImageBorderIsPartlySeen) {
   const auto cam = straight_down_over(1.0, 1.0);
   // hfov 1.2 rad from 2 m - 0.08 m: the half width on the tag's plane is 1.92 tan(0.6) = 1.316 m,
   // so the image's right edge is at x = 2.316 m; a tag centred there is half in view.
@@ -40,7 +40,7 @@ TEST(TagVisibleFraction, ATagAcrossTheImageBorderIsPartlySeen) {
   EXPECT_EQ(sim::tag_visible_fraction(cam, sim::World{}, 0.0, one_robot_at(5.0, 1.0), 0), 0.0);
 }
 
-TEST(TagVisibleFraction, APrismBetweenTheTagAndTheCameraHidesItOnlyIfTallEnough) {
+TEST(Visibility, APrismBetweenTheTagAndTheCameraHidesItOnlyIfTallEnough) {
   // Camera 2 m over (0, 0); robot at (1.2, 0), tag 0.08 m up. A box whose near face is at
   // x = 1.1 m: the line of sight to the tag's near edge (x = 1.16) crosses x = 1.1 at
   // 0.08 + 1.92 * 0.06 / 1.16 = 0.18 m, to its far edge (1.24) at 0.08 + 1.92 * 0.14 / 1.24 = 0.30 m.
@@ -58,7 +58,7 @@ TEST(TagVisibleFraction, APrismBetweenTheTagAndTheCameraHidesItOnlyIfTallEnough)
   EXPECT_EQ(sim::tag_visible_fraction(cam, w, 0.0, robots, 0), 0.0);
 }
 
-TEST(TagVisibleFraction, AnotherRobotsBodyHidesToo) {
+TEST(Visibility, AnotherRobotsBodyHidesToo) {
   // A robot 0.6 m tall at x = 0.5 (body to 0.6) in front of a tag spanning x = 0.66..0.74: the
   // sight lines leave its body at 0.08 + 1.92 * 0.06 / 0.66 = 0.25 m to 0.08 + 1.92 * 0.14 / 0.74 = 0.44 m.
   const auto cam = straight_down_over(0.0, 0.0);
@@ -71,7 +71,7 @@ TEST(TagVisibleFraction, AnotherRobotsBodyHidesToo) {
   EXPECT_EQ(sim::tag_visible_fraction(cam, sim::World{}, 0.0, robots, 1), 1.0);
 }
 
-TEST(CameraCoverage, NamesTheFirstPointOfTheArenaOutOfView) {
+TEST(Visibility, CoverageNamesTheFirstPointOfTheArenaOutOfView) {
   sim::Scenario s;
   s.world.arena = {0.0, 0.0, 2.0, 2.0, true};
   s.robots.resize(1);

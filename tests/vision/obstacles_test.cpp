@@ -143,7 +143,7 @@ std::string key_of(const std::function<void()>& f) {
 // ---------------------------------------------------------------------------------------------
 // 1. Colour classes.
 
-TEST(ColourClasses, RendererColoursFallWhereExpected) {
+TEST(Obstacles, ColoursRendererColoursFallWhereExpected) {
   // HSV of each (OpenCV: H = hue in degrees / 2, S = 255 (max - min) / max, V = max); the default
   // red class is H in [170, 180] U [0, 10], S >= 100, V >= 50.
   const cv::Mat labels = classify_colours(row_of({
@@ -164,7 +164,7 @@ TEST(ColourClasses, RendererColoursFallWhereExpected) {
   EXPECT_EQ(labels_of(labels), (std::vector<int>{1, 1, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0}));
 }
 
-TEST(ColourClasses, OnlyTheObstacleIsRedInARenderedScene) {
+TEST(Obstacles, ColoursOnlyTheObstacleIsRedInARenderedScene) {
   // Everything at once with the renderer's default lighting gradient, vignetting, noise and floor
   // grid: grey robots with their tags, walls, and 40 distractor patches (paper, blue, green, yellow).
   const auto camera = rig(0.3);
@@ -184,7 +184,7 @@ TEST(ColourClasses, OnlyTheObstacleIsRedInARenderedScene) {
   EXPECT_GT(cv::countNonZero(red & inside_prism), 0.995 * cv::countNonZero(inside_prism));
 }
 
-TEST(ColourClasses, HueRangesWrapAround) {
+TEST(Obstacles, ColoursHueRangesWrapAround) {
   auto bgr_of_hue = [](int h) {
     cv::Mat hsv(1, 1, CV_8UC3, cv::Scalar(h, 200, 200)), bgr;
     cv::cvtColor(hsv, bgr, cv::COLOR_HSV2BGR);
@@ -202,7 +202,7 @@ TEST(ColourClasses, HueRangesWrapAround) {
   EXPECT_EQ(labels_of(classify_colours(pixels, {plain})), (std::vector<int>{0, 0, 0, 1, 0, 0, 0}));
 }
 
-TEST(ColourClasses, TheFirstListedClassWinsWhereRangesOverlap) {
+TEST(Obstacles, ColoursTheFirstListedClassWinsWhereRangesOverlap) {
   const cv::Mat pixels = row_of({{40, 40, 200}, {20, 110, 230}});  // red (H 0), orange (H 30 / 2 = 15)
   ColourClass red;
   ColourClass warm;  // H [0, 20]: both
@@ -216,7 +216,7 @@ TEST(ColourClasses, TheFirstListedClassWinsWhereRangesOverlap) {
 // ---------------------------------------------------------------------------------------------
 // 2. The colour lookup table. Bins are 4 levels wide: (40, 40, 200) is bin (10, 10, 50).
 
-TEST(ColourLut, ABinTakesTheMajorityOfItsSamples) {
+TEST(Obstacles, LutABinTakesTheMajorityOfItsSamples) {
   const ColourLut lut = ColourLut::train({{{40, 40, 200}, 0},
                                           {{41, 42, 201}, 0},  // same bin: 41 / 4 = 10, 201 / 4 = 50
                                           {{43, 43, 203}, 0},
@@ -234,7 +234,7 @@ TEST(ColourLut, ABinTakesTheMajorityOfItsSamples) {
   EXPECT_EQ(lut.label({0, 0, 0}), 0);  // never sampled
 }
 
-TEST(ColourLut, GrowsOnlyIntoBinsNoSampleFellIn) {
+TEST(Obstacles, LutGrowsOnlyIntoBinsNoSampleFellIn) {
   const std::vector<std::pair<cv::Vec3b, int>> samples{{{40, 40, 200}, 0},    // bin (10, 10, 50)
                                                        {{48, 40, 200}, -1}};  // bin (12, 10, 50)
   const ColourLut none = ColourLut::train(samples, 0), one = ColourLut::train(samples, 1),
@@ -252,7 +252,7 @@ TEST(ColourLut, GrowsOnlyIntoBinsNoSampleFellIn) {
   EXPECT_EQ(two.label({52, 40, 200}), 0);  // bin (13, 10, 50): beyond the background bin, which does not pass red on
 }
 
-TEST(ColourLut, TrainedOnOneFrameLabelsAnotherLikeTheHsvClasses) {
+TEST(Obstacles, LutTrainedOnOneFrameLabelsAnotherLikeTheHsvClasses) {
   // SSL-Vision's way: label the pixels of one frame (here by the HSV classes), train, and classify
   // another frame (other obstacles, robots and noise) with the table alone.
   const auto camera = rig(0.3);
@@ -499,7 +499,7 @@ double gap(const sim::Box& box, const core::OccupancyGrid& grid, int col, int ro
   return std::max(d, 0.0);
 }
 
-TEST(ObstacleGrid, MarksTheBoxCellsAndNoneFartherThanOneCell) {
+TEST(Obstacles, GridMarksTheBoxCellsAndNoneFartherThanOneCell) {
   const auto camera = rig(0.3);
   const sim::Box box{Vector2d(1.35, 1.25), Vector2d(0.3, 0.2), 0.4};
   const GridParams gp{0.01, 0.0, 0.0, 2.0, 2.0};
@@ -528,7 +528,7 @@ TEST(ObstacleGrid, MarksTheBoxCellsAndNoneFartherThanOneCell) {
   EXPECT_LE(occupied, inside + 150);
 }
 
-TEST(ObstacleGrid, PartlyCoveredCellsAreOccupied) {
+TEST(Obstacles, GridPartlyCoveredCellsAreOccupied) {
   // The triangle x >= 0.05, y >= 0.05, x + y <= 0.32 on 0.1 m cells: cell (c, r) meets it when
   // its lower-left corner has 0.1 c + 0.1 r < 0.32, i.e. every cell of the 3 x 3 block but (2, 2).
   // Cells (2, 1) and (1, 2) hold only a 2 cm x 2 cm corner of it (2 % of the cell), and their
@@ -543,7 +543,7 @@ TEST(ObstacleGrid, PartlyCoveredCellsAreOccupied) {
       EXPECT_EQ(grid.occupied(c, r), c <= 2 && r <= 2 && c + r < 4) << "cell " << c << ", " << r;
 }
 
-TEST(ObstacleGrid, CoversTheGridParamsExtent) {
+TEST(Obstacles, GridCoversTheGridParamsExtent) {
   // 3 m / 0.01 = 300 columns, 2.5 m / 0.01 = 250 rows, origin at (xmin, ymin); a partial last
   // cell counts: 0.1 / 0.03 = 3.33 -> 4.
   core::OccupancyGrid g = obstacle_grid({}, GridParams{0.01, -1.0, 0.5, 2.0, 3.0});
@@ -563,7 +563,7 @@ TEST(ObstacleGrid, CoversTheGridParamsExtent) {
     for (int c = 0; c < 4; ++c) EXPECT_EQ(g.occupied(c, r), r == 1 && c <= 1) << "cell " << c << ", " << r;
 }
 
-TEST(ObstacleGrid, AddDiscMarksTheCellsWithinTheRadius) {
+TEST(Obstacles, GridAddDiscMarksTheCellsWithinTheRadius) {
   // A cell meets the disc if its centre is within the radius, and cannot if its centre is farther
   // than the radius plus half the cell's diagonal (0.02 sqrt 2 / 2 = 0.0141 m).
   core::OccupancyGrid grid = core::make_grid(0.0, 0.0, 0.02, 50, 50);
@@ -601,7 +601,7 @@ TEST(ObstacleGrid, AddDiscMarksTheCellsWithinTheRadius) {
   EXPECT_THROW(add_disc(point, Vector2d(0.05, 0.07), -0.1), std::invalid_argument);
 }
 
-TEST(ObstacleGrid, ValidateNamesTheKey) {
+TEST(Obstacles, GridValidateNamesTheKey) {
   auto with = [](const std::function<void(GridParams&)>& change) {
     return key_of([&] {
       GridParams p;

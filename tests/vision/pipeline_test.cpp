@@ -211,7 +211,7 @@ TEST(Pipeline, RobotsSharingATagIdAreRefused) {
 // The recorded sample (datasets/samples/doors: H.264, 1280x720, 12 px tags): every frame through
 // the pipeline, scored against groundtruth.csv (poses at mid-exposure, visible fraction). The
 // figures are printed for the README.
-TEST(PipelineOnTheSample, FindsTheRobotInEveryFrameWithinAMillimetre) {
+TEST(Pipeline, OnTheSampleFindsTheRobotInEveryFrameWithinAMillimetre) {
   const std::filesystem::path dir = std::filesystem::path(SMBC_SOURCE_DIR) / "datasets/samples/doors";
   const auto camera = calibration::load_camera_yaml(dir / "camera.yaml");
   const auto robots_file = sim::load_robots_yaml(dir / "robots.yaml");

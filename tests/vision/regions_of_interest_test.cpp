@@ -24,7 +24,7 @@ calibration::CameraModel camera() {
 
 }  // namespace
 
-TEST(SearchWindow, HoldsTheTagWithItsMarginAndIsClippedToTheImage) {
+TEST(RegionsOfInterest, SearchWindowHoldsTheTagWithItsMarginAndIsClippedToTheImage) {
   const auto cam = camera();
   vision::TagMount m;
   vision::RoiParams p;
@@ -48,7 +48,7 @@ TEST(SearchWindow, HoldsTheTagWithItsMarginAndIsClippedToTheImage) {
   EXPECT_TRUE(vision::search_window(cam, {30.0, 1.0, 0.0}, m, p).empty());
 }
 
-TEST(MergeWindows, NoTwoOverlapAndEveryInputIsCovered) {
+TEST(RegionsOfInterest, MergeWindowsNoTwoOverlapAndEveryInputIsCovered) {
   const std::vector<cv::Rect> in{{0, 0, 10, 10}, {5, 5, 10, 10}, {30, 30, 5, 5}, {14, 0, 20, 3}, {}, {100, 100, 4, 4}};
   const auto out = vision::merge_windows(in);
   for (std::size_t i = 0; i < out.size(); ++i)
@@ -62,7 +62,7 @@ TEST(MergeWindows, NoTwoOverlapAndEveryInputIsCovered) {
   EXPECT_EQ(out.size(), 3u);
 }
 
-TEST(DetectInWindows, FindsTheTagsTheWholeFrameFindsWithTheSameCorners) {
+TEST(RegionsOfInterest, DetectInWindowsFindsTheTagsTheWholeFrameFindsWithTheSameCorners) {
   const auto cam = camera();
   sim::RenderParams rp;
   rp.noise_std = 1.0;

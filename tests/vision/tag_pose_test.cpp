@@ -85,7 +85,7 @@ TEST(TagPose, ACornerBehindTheCameraGivesNoPose) {
   EXPECT_FALSE(vision::tag_pose_on_plane(cam, px, 0.0, 0.08));
 }
 
-TEST(TagMount, RobotPoseAndTagCentreAreInverse) {
+TEST(TagPose, MountRobotPoseAndTagCentreAreInverse) {
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   for (int trial = 0; trial < 20; ++trial) {
@@ -103,7 +103,7 @@ TEST(TagMount, RobotPoseAndTagCentreAreInverse) {
   }
 }
 
-TEST(TagMount, AnOffsetTagIsBehindTheRobotsCentreAlongItsHeading) {
+TEST(TagPose, MountAnOffsetTagIsBehindTheRobotsCentreAlongItsHeading) {
   // A robot at the origin facing +y (yaw 90 deg) with its tag 5 cm ahead: the tag is at (0, 0.05).
   vision::TagMount m;
   m.offset = {0.05, 0.0};

@@ -96,7 +96,7 @@ DriveErrors drive_straight(const TrackerParams& params) {
 
 }  // namespace
 
-TEST(TrackStatus, NamesReadBack) {
+TEST(Tracker, StatusNamesReadBack) {
   EXPECT_EQ(to_string(TrackStatus::Tracked), "tracked");
   EXPECT_EQ(to_string(TrackStatus::Predicted), "predicted");
   EXPECT_EQ(to_string(TrackStatus::Lost), "lost");
@@ -104,7 +104,7 @@ TEST(TrackStatus, NamesReadBack) {
     EXPECT_EQ(kTrackStatusNames.parse(to_string(s)), s);
 }
 
-TEST(TrackerJacobian, StraightPieceByHand) {
+TEST(Tracker, JacobianStraightPieceByHand) {
   // yaw 0, v 0.2 m/s, omega 0, dt 0.1 s: the robot moves dx = 0.02 m along x.
   const ArcJacobians j = arc_jacobians({1.0, 2.0, 0.0}, {0.2, 0.0}, 0.1);
   EXPECT_NEAR(j.state(0, 2), 0.0, 1e-15);     // dx'/dyaw = -dy = 0
@@ -115,7 +115,7 @@ TEST(TrackerJacobian, StraightPieceByHand) {
   EXPECT_NEAR(j.velocity(2, 1), 0.1, 1e-15);  // dyaw'/domega = dt
 }
 
-TEST(TrackerJacobian, MatchesFiniteDifferencesOfTheArc) {
+TEST(Tracker, JacobianMatchesFiniteDifferencesOfTheArc) {
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> pos(-2.0, 2.0), yaw(-std::numbers::pi, std::numbers::pi), speed(-0.5, 0.5),
       omega(-3.0, 3.0), duration(0.001, 0.2);
@@ -154,7 +154,7 @@ TEST(TrackerJacobian, MatchesFiniteDifferencesOfTheArc) {
   }
 }
 
-TEST(TrackerJacobian, ContinuousWhereTheSeriesTakesOver) {
+TEST(Tracker, JacobianContinuousWhereTheSeriesTakesOver) {
   // At |omega dt| = 1e-3 the Taylor series meet the exact quotients: the step across the switch,
   // J(d + e) - J(d - e), equals the next step on the exact side, J(d + 3e) - J(d + e), up to rounding.
   // The quotient s1' = (cos d - s1)/d rounds to about 3e-16 / 1e-3 = 3e-13, times v dt^2 = 0.5 * 0.04
@@ -285,7 +285,7 @@ TEST(Tracker, TwoObservationsAtOneTimeAverage) {
   EXPECT_LT((tracker.covariance() - half_r).cwiseAbs().maxCoeff(), 1e-20);
 }
 
-TEST(TrackerGate, RejectsAnOutlierAndKeepsTracking) {
+TEST(Tracker, GateRejectsAnOutlierAndKeepsTracking) {
   const Pose2 q{1.0, 1.0, 0.0};
   Tracker tracker = settled_at(q);
   // 0.5 m off: S_xx is about P + Q + R = 4e-6 + 8.3e-5 + 4e-6 = 9.1e-5 m^2, so d^2 = 0.25 / 9.1e-5
@@ -298,7 +298,7 @@ TEST(TrackerGate, RejectsAnOutlierAndKeepsTracking) {
   EXPECT_EQ(tracker.status(t + kFrame), TrackStatus::Tracked);
 }
 
-TEST(TrackerGate, GatesOnTheMahalanobisDistanceOfTheInnovation) {
+TEST(Tracker, GateGatesOnTheMahalanobisDistanceOfTheInnovation) {
   // A second observation at the filter's own time sees S = P + R exactly; an x offset delta has
   // d^2 = delta^2 (S^-1)_xx, on the gate at delta = sqrt(16.27 / (S^-1)_xx).
   const TrackerParams params = params_2mm();
@@ -312,7 +312,7 @@ TEST(TrackerGate, GatesOnTheMahalanobisDistanceOfTheInnovation) {
   EXPECT_FALSE(outside.observe(settled.time(), {q.x + 1.01 * delta, q.y, q.yaw}));
 }
 
-TEST(TrackerGate, ConsistentOutliersReinitialiseTheTrack) {
+TEST(Tracker, GateConsistentOutliersReinitialiseTheTrack) {
   // The robot picked up at (1, 1) and put down at (2, 1.5) facing 1 rad: reinit_after = 3.
   Tracker tracker = settled_at({1.0, 1.0, 0.0});
   const Pose2 moved{2.0, 1.5, 1.0};
@@ -327,7 +327,7 @@ TEST(TrackerGate, ConsistentOutliersReinitialiseTheTrack) {
   EXPECT_LT(tracker.covariance()(0, 0), 4e-6);
 }
 
-TEST(TrackerGate, ScatteredOutliersNeverMoveTheTrack) {
+TEST(Tracker, GateScatteredOutliersNeverMoveTheTrack) {
   const Pose2 q{1.0, 1.0, 0.0};
   Tracker tracker = settled_at(q);
   const std::vector<Pose2> elsewhere{{2.0, 1.0, 0.0}, {1.0, 2.0, 0.0}, {0.0, 1.0, 0.0}};
