@@ -136,7 +136,21 @@ TEST(TagDetector, UpstreamPhotographs) {
       ++checked;
     }
   }
-  EXPECT_GE(checked, 40);
+  EXPECT_EQ(checked, 47);  // every reference detection of the upstream set
+}
+
+// The duckietown overhead photograph (../shared/data/apriltag/duckietown/test_image.png): its five
+// tags, by id, and nothing else (README of ../shared/data: 60, 82, 318, 328, 387 at decimation 1).
+TEST(TagDetector, DuckietownPhotograph) {
+  const std::filesystem::path file =
+      std::filesystem::path(SMBC_SOURCE_DIR) / "../shared/data/apriltag/duckietown/test_image.png";
+  if (!std::filesystem::exists(file)) GTEST_SKIP() << "shared data not found at " << file << "; skipping";
+  calibration::TagDetectorParams p;
+  p.quad_decimate = 1.0;
+  const calibration::TagDetector detector(p);
+  std::vector<int> ids;
+  for (const auto& d : detector.detect(cv::imread(file.string(), cv::IMREAD_COLOR))) ids.push_back(d.id);
+  EXPECT_EQ(ids, (std::vector<int>{60, 82, 318, 328, 387}));
 }
 
 // The recorded sample (datasets/samples/doors, made by smbc synth): decoded from H.264, every

@@ -231,20 +231,27 @@ TEST(Pipeline, OnTheSampleFindsTheRobotInEveryFrameWithinAMillimetre) {
   std::string line;
   std::getline(gt, line);
   int frames = 0, visible = 0, found = 0, tracked = 0, observed = 0;
-  double sq = 0.0, sq_yaw = 0.0, sq_obs = 0.0, sq_obs_yaw = 0.0;
+  double sq = 0.0, sq_yaw = 0.0, sq_obs = 0.0, sq_obs_yaw = 0.0, sq_floor = 0.0;
   cv::Mat frame;
   while (video.read(frame) && std::getline(gt, line)) {
     std::vector<double> v;
     std::stringstream ss(line);
     for (std::string c; std::getline(ss, c, ',');) v.push_back(std::stod(c));
     ASSERT_EQ(v.size(), 17u);
-    const auto& out = pipeline.process(frame, v[15]).robots[0];  // t_pose: mid-exposure
+    const auto& whole = pipeline.process(frame, v[15]);  // t_pose: mid-exposure
+    const auto& out = whole.robots[0];
     ++frames;
     if (v[16] == 1.0) {
       ++visible;
       found += out.observed;
     }
     if (out.observed) {
+      // What a floor homography makes of the same corners: the tag put on z = 0.
+      const auto& seen = whole.tags.robots[0];
+      const auto floor = vision::tag_pose_on_plane(camera, seen.detection.corners, 0.0, robots[0].tag.size);
+      ASSERT_TRUE(floor);
+      const auto on_floor = vision::robot_pose_from_tag(*floor, robots[0].tag);
+      sq_floor += std::pow(on_floor.x - v[4], 2) + std::pow(on_floor.y - v[5], 2);
       ++observed;
       sq_obs += std::pow(out.observation.x - v[4], 2) + std::pow(out.observation.y - v[5], 2);
       sq_obs_yaw += std::pow(core::wrap_angle(out.observation.yaw - v[6]), 2);
@@ -258,11 +265,13 @@ TEST(Pipeline, OnTheSampleFindsTheRobotInEveryFrameWithinAMillimetre) {
   std::cout << "sample: " << found << "/" << visible << " fully visible tags found, " << tracked << "/" << frames
             << " frames tracked, position RMSE " << rmse * 1e3 << " mm, yaw RMSE " << yaw_rmse
             << " deg (the tags alone: " << std::sqrt(sq_obs / observed) * 1e3 << " mm, "
-            << core::rad_to_deg(std::sqrt(sq_obs_yaw / observed)) << " deg)\n";
+            << core::rad_to_deg(std::sqrt(sq_obs_yaw / observed)) << " deg; on the floor plane instead: "
+            << std::sqrt(sq_floor / observed) * 1e3 << " mm)\n";
   EXPECT_EQ(frames, 301);
   EXPECT_EQ(visible, 301);
   EXPECT_GE(found, 300);
   EXPECT_LT(rmse, 1e-3);
+  EXPECT_GT(std::sqrt(sq_floor / observed), 10.0 * rmse);
   // The sample's tags are 12 px wide, and H.264 moves their corners: 0.39 deg here, against 0.28 deg
   // on the same scenario's uncompressed frames (smbc sim --camera, README).
   EXPECT_LT(yaw_rmse, 0.45);
