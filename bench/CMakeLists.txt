@@ -1,4 +1,5 @@
 # Google Benchmark programs. Run: build/release/bench/smbc_bench --benchmark_repetitions=5
-add_executable(smbc_bench controller_bench.cpp simulation_bench.cpp render_bench.cpp)
-target_link_libraries(smbc_bench PRIVATE smbc::sim smbc::calibration smbc::control benchmark::benchmark_main smbc_warnings)
+add_executable(smbc_bench controller_bench.cpp simulation_bench.cpp render_bench.cpp vision_bench.cpp)
+target_link_libraries(smbc_bench PRIVATE smbc::vision smbc::sim smbc::calibration smbc::control opencv_aruco opencv_videoio
+                      opencv_imgproc benchmark::benchmark_main smbc_warnings)
 target_compile_definitions(smbc_bench PRIVATE SMBC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

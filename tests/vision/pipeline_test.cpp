@@ -161,6 +161,14 @@ TEST(Pipeline, ARobotNeverSeenIsLostAndNotMadeUp) {
   EXPECT_TRUE(out.robots[1].scan.empty());
   EXPECT_EQ(out.robots[1].control.wheels.right, 0.0);
   EXPECT_EQ(out.tags.unknown_ids, std::vector<int>{5});
+  // A robot that is not on the table costs a whole frame at full resolution only every
+  // roi.lost_search_every (10) frames; robot 0, tracked, is searched in its window in between.
+  for (int k = 1; k <= 20; ++k) {
+    const auto& o = p.process(b.frame(k / 30.0, k), k / 30.0);
+    EXPECT_EQ(o.whole_frame, k % 10 == 0) << k;
+    EXPECT_EQ(o.robots[0].status, vision::TrackStatus::Tracked);
+    EXPECT_EQ(o.robots[1].status, vision::TrackStatus::Lost);
+  }
 }
 
 TEST(Pipeline, TwoRobotsShowingOneIdAreReportedAndNeitherPoseIsUsed) {

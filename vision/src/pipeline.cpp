@@ -117,20 +117,24 @@ const FrameOutput& Pipeline::process(const cv::Mat& frame, double t) {
 // Steps 2-3.
 void Pipeline::detect(const cv::Mat& gray, double t) {
   const std::size_t n = robots_.size();
-  bool all_tracked = params_.roi.enabled, any_lost = false;
+  bool any_predicted = false, any_lost = false;
   out_.windows.clear();
   for (std::size_t i = 0; i < n; ++i) {
     const auto predicted = trackers_[i].predict(t);
-    if (!predicted || trackers_[i].status(t) != TrackStatus::Tracked) all_tracked = false;
-    any_lost |= !predicted;
-    if (params_.roi.enabled && predicted)
-      out_.windows.push_back(search_window(camera_, *predicted, mounts_[i], params_.roi));
+    if (!predicted) {
+      any_lost = true;
+      continue;
+    }
+    any_predicted |= trackers_[i].status(t) != TrackStatus::Tracked;
+    if (params_.roi.enabled) out_.windows.push_back(search_window(camera_, *predicted, mounts_[i], params_.roi));
   }
   out_.windows = merge_windows(std::move(out_.windows));
-  out_.whole_frame = !all_tracked || frames_ % params_.roi.full_frame_every == 0;
+  const bool search_lost = any_lost && frames_ % params_.roi.lost_search_every == 0;
+  out_.whole_frame =
+      !params_.roi.enabled || search_lost || any_predicted || frames_ % params_.roi.full_frame_every == 0;
   out_.detections = detect_in_windows(*window_detector_, gray, out_.windows);
   if (out_.whole_frame)
-    merge_detections(out_.detections, (any_lost ? window_detector_ : whole_detector_)->detect(gray));
+    merge_detections(out_.detections, (search_lost ? window_detector_ : whole_detector_)->detect(gray));
   out_.tags = observe_tags(out_.detections, camera_, mounts_, params_.tags);
   for (std::size_t i = 0; i < n; ++i) {
     const RobotObservation& o = out_.tags.robots[i];

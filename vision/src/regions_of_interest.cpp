@@ -11,6 +11,9 @@ namespace smbc::vision {
 void validate(const RoiParams& p) {
   if (p.full_frame_every < 1)
     throw core::InputError::quantity("roi.full_frame_every", "must be at least 1, got " + std::to_string(p.full_frame_every));
+  if (p.lost_search_every < 1)
+    throw core::InputError::quantity("roi.lost_search_every",
+                                     "must be at least 1, got " + std::to_string(p.lost_search_every));
   if (!(p.margin >= 0.0) || !std::isfinite(p.margin))
     throw core::InputError::quantity("roi.margin", "must be a non-negative number");
   if (p.pad_px < 0) throw core::InputError::quantity("roi.pad_px", "must not be negative");

@@ -3,12 +3,13 @@
 // calibration and the robots' config: the simulator (camera in the loop) and `smbc run` call it
 // the same way, and it never sees a simulator's truth. Per frame:
 //   1. The frame is checked (not empty, the calibration's size, 8 or 16 bits, grey or colour).
-//   2. Every tracked robot's tag is predicted to the frame's time; while all are tracked, their
-//      windows are searched at full resolution (regions_of_interest.hpp); a whole frame, with the
-//      detector's own decimation, is searched every roi.full_frame_every frames and whenever a
-//      robot is not tracked, its detections merged with the windows'. While a robot is lost the
-//      whole frame is searched at the windows' resolution: a robot that is lost stands still (its
-//      command is zero), and a small tag that decimation misses would be missed in every frame.
+//   2. Every robot that is not lost has its tag predicted to the frame's time and searched at full
+//      resolution in a window around it (regions_of_interest.hpp); a whole frame, with the
+//      detector's own decimation, is searched every roi.full_frame_every frames and whenever such a
+//      robot was missed, its detections merged with the windows'. While a robot is lost, every
+//      roi.lost_search_every frames the whole frame is searched at the windows' resolution instead:
+//      a lost robot stands still (its command is zero), so a small tag that decimation misses
+//      would be missed in every frame.
 //   3. Detections become robot observations (tag_observations.hpp), which update the trackers;
 //      a robot not observed is predicted, and lost after tracker.lost_after.
 //   4. Obstacles: colour classes, the robots' bodies masked out at their estimates, blobs

@@ -22,6 +22,9 @@ namespace smbc::vision {
 struct RoiParams {
   bool enabled = true;        // false: every frame is searched whole
   int full_frame_every = 30;  // frames; a whole frame at least this often (and whenever a robot is not tracked)
+  // frames; while a robot is lost, a whole frame at the windows' resolution this often: a robot
+  // missing from the table must not make every frame as slow as that (90 ms at 720p)
+  int lost_search_every = 10;
   double margin = 0.06;       // m, added to each side of the tag square on its plane (step 1)
   int pad_px = 6;             // px, added to each side of the window
   double quad_decimate = 1.0; // libapriltag's decimation inside windows
