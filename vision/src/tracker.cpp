@@ -1,13 +1,4 @@
-// The per-robot EKF (see tracker.hpp for the steps). The arc's Jacobians:
-//   1. With d = omega dt, s1 = sin(d)/d and c1 = (1 - cos d)/d, the exact arc of integrate_pose is
-//        x' = x + v dt (cos(yaw) s1 - sin(yaw) c1),  y' = y + v dt (sin(yaw) s1 + cos(yaw) c1),
-//        yaw' = yaw + d,
-//      i.e. the displacement is v dt R(yaw) [s1, c1]^T: (v/omega)(sin(yaw + d) - sin(yaw)) expanded.
-//   2. d/d(yaw) turns R(yaw) by 90 degrees: dx'/dyaw = -(y' - y), dy'/dyaw = x' - x.
-//   3. d/dv = dt R(yaw) [s1, c1]^T; d/d(omega) = v dt^2 R(yaw) [s1', c1']^T with
-//      s1' = (cos d - s1)/d and c1' = (sin d - c1)/d; d(yaw')/d(omega) = dt.
-//   4. s1, c1 and their derivatives are regular at d = 0; below |d| = 1e-3 their Taylor series
-//      replace the quotients, whose cancellation (s1': error ~ eps/d) would cost digits.
+// The per-robot EKF (see tracker.hpp for the steps).
 #include "smbc/vision/tracker.hpp"
 
 #include <Eigen/Cholesky>
@@ -35,23 +26,6 @@ void non_negative(const char* key, double v) {
 
 bool finite(const control::Pose2& q) { return std::isfinite(q.x) && std::isfinite(q.y) && std::isfinite(q.yaw); }
 
-// Step 4 of the file comment.
-struct ArcFactors {
-  double s1, c1, ds1, dc1;
-};
-ArcFactors arc_factors(double d) {
-  if (std::abs(d) < 1e-3) {
-    // The first terms left out are below d^5/840 ~ 1e-18.
-    const double d2 = d * d;
-    return {1.0 - d2 / 6.0 + d2 * d2 / 120.0, d / 2.0 - d * d2 / 24.0 + d * d2 * d2 / 720.0, -d / 3.0 + d * d2 / 30.0,
-            0.5 - d2 / 8.0 + d2 * d2 / 144.0};
-  }
-  const double s1 = std::sin(d) / d;
-  const double half = std::sin(d / 2.0);
-  const double c1 = 2.0 * half * half / d;  // 1 - cos d = 2 sin^2(d/2), without the cancellation
-  return {s1, c1, (std::cos(d) - s1) / d, (std::sin(d) - c1) / d};
-}
-
 }  // namespace
 
 void validate(const TrackerParams& p) {
@@ -62,23 +36,6 @@ void validate(const TrackerParams& p) {
   positive("tracker.gate_chi2", p.gate_chi2);
   require(p.reinit_after >= 1, "tracker.reinit_after", "must be at least 1", p.reinit_after);
   positive("tracker.lost_after", p.lost_after);
-}
-
-ArcJacobians arc_jacobians(const control::Pose2& q, const control::BodyVelocity& vel, double dt) {
-  const ArcFactors f = arc_factors(vel.omega * dt);
-  const double c = std::cos(q.yaw), s = std::sin(q.yaw);
-  // Steps 1 and 3: R(yaw) [s1, c1]^T and R(yaw) [s1', c1']^T.
-  const double ax = c * f.s1 - s * f.c1, ay = s * f.s1 + c * f.c1;
-  const double bx = c * f.ds1 - s * f.dc1, by = s * f.ds1 + c * f.dc1;
-  const double dist = vel.v * dt;
-  ArcJacobians j;
-  j.state << 1.0, 0.0, -dist * ay,  //
-      0.0, 1.0, dist * ax,          //
-      0.0, 0.0, 1.0;
-  j.velocity << dt * ax, dist * dt * bx,  //
-      dt * ay, dist * dt * by,            //
-      0.0, dt;
-  return j;
 }
 
 Tracker::Tracker(const TrackerParams& params, double axle_length) : params_(params), axle_length_(axle_length) {
@@ -98,7 +55,7 @@ void Tracker::command(double t, const control::WheelSpeeds& wheels) {
 }
 
 void Tracker::predict_piece(Estimate& e, const control::BodyVelocity& vel, double dt) const {
-  const ArcJacobians j = arc_jacobians(e.pose, vel, dt);
+  const control::ArcJacobians j = control::arc_jacobians(e.pose, vel, dt);
   // The mean of a white speed error over dt has variance process^2 (1 s)/dt (header, step 2).
   const Eigen::Vector2d noise(params_.process_v * params_.process_v / dt,
                               params_.process_omega * params_.process_omega / dt);

@@ -2,8 +2,11 @@
 //   1. Wheels to body velocity: v = (v_R + v_L)/2, omega = (v_R - v_L)/L (eq. 1).
 //   2. Controls u1 = v_R + v_L, u2 = v_R - v_L, so r_dot = u1/2, phi_dot = u2/L (eq. 5).
 //   3. Back to wheels (eq. 8, sign erratum corrected, see below).
-//   4. Exact integration of a constant (v, omega) over one step (arc of a circle).
+//   4. Exact integration of a constant (v, omega) over one step (arc of a circle), and its
+//      Jacobians (for the vision tracker's EKF).
 #pragma once
+
+#include <Eigen/Core>
 
 #include "smbc/control/types.hpp"
 
@@ -30,5 +33,12 @@ WheelSpeeds wheels_from_controls(const WheelControls& u);
 
 // Integrates eq. 1 over dt with (v, omega) constant: an arc, exact, no drift for straight runs.
 Pose2 integrate_pose(const Pose2& q, const BodyVelocity& vel, double dt);
+
+// The Jacobians of integrate_pose(q, vel, dt), exact for every omega including 0.
+struct ArcJacobians {
+  Eigen::Matrix3d state;                 // d(x', y', yaw') / d(x, y, yaw)
+  Eigen::Matrix<double, 3, 2> velocity;  // d(x', y', yaw') / d(v, omega)
+};
+ArcJacobians arc_jacobians(const Pose2& q, const BodyVelocity& vel, double dt);
 
 }  // namespace smbc::control

@@ -5,7 +5,7 @@
 //   2. A frame (observe or miss) at t first predicts the state from the filter's time to t, one
 //      constant piece at a time: the pose by the exact arc (control::integrate_pose), the
 //      covariance by P <- F P F^T + G Sigma G^T (1 s)/dt, F and G the arc's Jacobians with respect
-//      to the pose and to (v, omega) (arc_jacobians), Sigma = diag(process_v^2, process_omega^2). The speed errors are
+//      to the pose and to (v, omega) (control::arc_jacobians), Sigma = diag(process_v^2, process_omega^2). The speed errors are
 //      white noise: their mean over a piece of duration dt has variance process^2 (1 s)/dt, so a straight run grows the
 //      position variance by process_v^2 per second whatever the frame rate or the command pieces.
 //   3. The observation updates with H = I3, the yaw innovation wrapped into (-pi, pi]; it is
@@ -59,14 +59,6 @@ struct TrackerParams {
 
 // Throws core::InputError naming the field as "tracker.KEY".
 void validate(const TrackerParams& params);
-
-// The Jacobians of control::integrate_pose(q, vel, dt) (the exact arc), exact for every omega
-// including 0.
-struct ArcJacobians {
-  Eigen::Matrix3d state;                 // d(x', y', yaw') / d(x, y, yaw)
-  Eigen::Matrix<double, 3, 2> velocity;  // d(x', y', yaw') / d(v, omega)
-};
-ArcJacobians arc_jacobians(const control::Pose2& q, const control::BodyVelocity& vel, double dt);
 
 class Tracker {
  public:
