@@ -120,6 +120,7 @@ void CameraLoop::process_frame(const sim::Simulation& sim, std::uint64_t k) {
     bodies[i] = {truth[i].position(), states_[i].radius};
   }
   Pending p{t + params_.latency, std::vector<sim::SourcedCommand>(n)};
+  // The scenario's rays without its noise and dropout: the exact sensor draws no random number.
   sim::RangeSensorParams exact_sensor;
   static_cast<core::RayLayout&>(exact_sensor) = sc_.sensor;
   std::mt19937_64 unused_rng;

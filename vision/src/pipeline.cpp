@@ -145,8 +145,10 @@ void Pipeline::detect(const cv::Mat& gray, double t) {
       seen_before_[i] = last_seen_[i];
       last_seen_[i] = Seen{t, o.pose};
     }
-    if (o.seen) r.observation = o.pose;
-    if (!o.seen) trackers_[i].miss(t);
+    if (o.seen)
+      r.observation = o.pose;
+    else
+      trackers_[i].miss(t);
     r.status = trackers_[i].status(t);
     const auto pose = trackers_[i].predict(t);
     r.pose = pose.value_or(control::Pose2{});
