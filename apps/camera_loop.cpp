@@ -9,6 +9,7 @@
 #include "smbc/sim/frame_clock.hpp"
 #include "smbc/sim/range_sensor.hpp"
 #include "smbc/sim/visibility.hpp"
+#include "smbc/vision/pipeline_config.hpp"
 #include "smbc/vision/range_scan.hpp"
 
 namespace smbc::apps {
@@ -44,10 +45,10 @@ vision::PipelineParams pipeline_params(const sim::Scenario& sc, const CameraLoop
                        r.look.tag.family);
   vp.sensor = sc.sensor;
   vp.controller = sc.controller;
-  vp.latency = p.latency;
+  vp.latency = 0.03;
   vp.nominal_dt = 1.0 / p.fps;
   const auto& a = sc.world.arena;
-  vp.grid = {p.grid_resolution, a.xmin, a.ymin, a.xmax, a.ymax};
+  vp.grid = {vp.grid.resolution, a.xmin, a.ymin, a.xmax, a.ymax};
   vp.walls = a.walls;
   // One class per look (missing looks take the defaults); the same look twice, one class.
   const auto& w = sc.world;
@@ -67,6 +68,8 @@ vision::PipelineParams pipeline_params(const sim::Scenario& sc, const CameraLoop
     });
     if (!seen) vp.obstacles.classes.push_back(colour_class(look, key));
   }
+  if (sc.vision) vision::read_pipeline_params(sc.vision, "vision", sc.source, vp);
+  if (p.latency) vp.latency = *p.latency;
   return vp;
 }
 
@@ -119,7 +122,7 @@ void CameraLoop::process_frame(const sim::Simulation& sim, std::uint64_t k) {
     truth[i] = sim::carried_pose(sim.robots()[i], t - sim.time());
     bodies[i] = {truth[i].position(), states_[i].radius};
   }
-  Pending p{t + params_.latency, std::vector<sim::SourcedCommand>(n)};
+  Pending p{t + pipeline_.params().latency, std::vector<sim::SourcedCommand>(n)};
   // The scenario's rays without its noise and dropout: the exact sensor draws no random number.
   sim::RangeSensorParams exact_sensor;
   static_cast<core::RayLayout&>(exact_sensor) = sc_.sensor;
@@ -168,7 +171,7 @@ nlohmann::json CameraLoop::summary() const {
   auto or_null = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
   j["frames"] = frame_;
   j["fps"] = params_.fps;
-  j["latency_s"] = params_.latency;
+  j["latency_s"] = pipeline_.params().latency;
   j["pose_rmse_m"] = or_null(estimated_ ? std::sqrt(sq_pos_ / estimated_) : nan);
   j["yaw_rmse_deg"] = or_null(estimated_ ? core::rad_to_deg(std::sqrt(sq_yaw_ / estimated_)) : nan);
   j["detection_rate"] = or_null(visible_ ? static_cast<double>(found_) / visible_ : nan);

@@ -26,11 +26,14 @@ namespace smbc::apps {
 
 struct CameraLoopParams {
   double fps = 30.0;              // frames per second
-  double latency = 0.03;          // s, from a frame's mid-exposure to its command at the robot
-  double grid_resolution = 0.01;  // m, cells of the obstacle grid
+  // s, from a frame's mid-exposure to its command at the robot; unset: the scenario's
+  // vision.latency, else 0.03
+  std::optional<double> latency;
 };
 
-// The pipeline's parameters for a scenario (step 2); throws core::InputError.
+// The pipeline's parameters for a scenario (step 2): its sensor layout, controller, arena (the
+// grid's extent and walls) and obstacle colours, then its vision: map (vision/pipeline_config.hpp)
+// over them, then the latency given. Throws core::InputError.
 vision::PipelineParams pipeline_params(const sim::Scenario& sc, const CameraLoopParams& p);
 std::vector<vision::PipelineRobot> pipeline_robots(const std::vector<sim::RobotSpec>& robots);
 

@@ -245,8 +245,8 @@ void add_sim_command(CLI::App& app) {
       ->check(number_in(0.0, 240.0, true))
       ->needs(camera);
   sub->add_option("--latency", opts->camera_params.latency,
-                  "With --camera: seconds from a frame's capture to its command at the robot")
-      ->capture_default_str()
+                  "With --camera: seconds from a frame's capture to its command at the robot "
+                  "(default: the scenario's vision.latency, else 0.03)")
       ->check(number_in(0.0, 1.0))
       ->needs(camera);
   sub->callback([opts] { run_sim(*opts); });

@@ -1,5 +1,7 @@
 #include "smbc/core/yaml_reader.hpp"
 
+#include "smbc/core/format.hpp"
+
 #include <cmath>
 
 namespace smbc::core {
@@ -82,13 +84,13 @@ double MapReader::number(const char* key, double fallback) {
 
 double MapReader::positive(const char* key, double fallback) {
   const double v = number(key, fallback);
-  if (!(v > 0.0)) fail(key, "must be positive, got " + std::to_string(v));
+  if (!(v > 0.0)) fail(key, "must be positive, got " + format_number(v));
   return v;
 }
 
 double MapReader::non_negative(const char* key, double fallback) {
   const double v = number(key, fallback);
-  if (v < 0.0) fail(key, "must not be negative, got " + std::to_string(v));
+  if (v < 0.0) fail(key, "must not be negative, got " + format_number(v));
   return v;
 }
 

@@ -421,6 +421,7 @@ Scenario load_scenario(const std::filesystem::path& path) {
     }
     r.done();
   }
+  s.vision = top.optional_node("vision");
   if (YAML::Node rn = top.optional_node("render")) {
     core::MapReader r(rn, "render", file);
     RenderParams& p = s.render;

@@ -252,15 +252,16 @@ TEST(SynthCommand, CopiedScenarioWithAMapStillLoads) {
 TEST(SynthCommand, DetectorFindsTheTagAtTheGroundTruthCorners) {
   TempDir tmp;
   const fs::path o = tmp.path() / "out";
-  const RunResult r = run(synth_args(kDoors, o, "--duration 1 --format png"));
+  // 3 fps: four frames over the second (each 720p PNG costs about 50 ms to render and write).
+  const RunResult r = run(synth_args(kDoors, o, "--duration 1 --fps 3 --format png"));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const Csv gt = read_csv(o / "groundtruth.csv");
-  ASSERT_EQ(gt.rows.size(), 31u);
+  ASSERT_EQ(gt.rows.size(), 4u);
   smbc::calibration::TagDetectorParams p;
   p.quad_decimate = 1.0;
   const smbc::calibration::TagDetector detector(p);
   int found = 0;
-  for (const int k : {0, 10, 20, 30}) {
+  for (const int k : {0, 1, 2, 3}) {
     const cv::Mat img = cv::imread((o / "frames" / frame_name(k)).string(), cv::IMREAD_COLOR);
     ASSERT_FALSE(img.empty()) << frame_name(k);
     const auto& row = gt.rows[static_cast<std::size_t>(k)];

@@ -31,7 +31,7 @@ TEST(MapReader, ErrorsNameFileKeyAndProblem) {
   EXPECT_EQ(error_of([] { MapReader(YAML::Load("{a: .nan}"), "", "f.yaml").number("a"); }),
             "f.yaml: key 'a': must be a finite number, got '.nan'");
   EXPECT_EQ(error_of([] { MapReader(YAML::Load("{a: -1}"), "", "f.yaml").positive("a", 1.0); }),
-            "f.yaml: key 'a': must be positive, got -1.000000");
+            "f.yaml: key 'a': must be positive, got -1");
   EXPECT_EQ(error_of([] { MapReader(YAML::Load("{a: 1.5}"), "", "f.yaml").integer("a", 0); }),
             "f.yaml: key 'a': must be an integer, got '1.5'");
   EXPECT_EQ(error_of([] { MapReader(YAML::Load("{}"), "s", "f.yaml").number("a"); }), "f.yaml: key 's.a': is required");

@@ -50,6 +50,9 @@ struct Scenario {
   std::string camera_file;
   std::optional<calibration::OverheadRig> camera_rig;
   RenderParams render;
+  // The vision: map as written, for the camera in the loop: vision::read_pipeline_params reads it
+  // (sim does not link vision). Null when the file has none.
+  YAML::Node vision;
   std::string source;  // the file it was read from, for error messages
 };
 
