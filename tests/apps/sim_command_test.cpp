@@ -187,6 +187,7 @@ TEST(SimCommand, CameraInTheLoopDrivesTheRobotFromRenderedFrames) {
              "camera: {height: 1.75, hfov_deg: 80, width: 800, height_px: 600, target: [1.2, 1.0]}\n"
              "obstacles:\n"
              "  - {type: box, x: 1.2, y: 0.85, size_x: 0.15, size_y: 0.2}\n"
+             "vision: {latency: 0.07, tags: {min_decision_margin: 30}}  # --latency wins over the file\n"
              "robots:\n"
              "  - name: a\n"
              "    start: {x: 0.4, y: 1.0, yaw_deg: 0}\n"
@@ -231,6 +232,22 @@ TEST(SimCommand, CameraInTheLoopDrivesTheRobotFromRenderedFrames) {
     EXPECT_TRUE(rows > 1 || std::stod(cells[V_R]) == 0.0) << line;
   }
   EXPECT_GT(tracked, rows * 9 / 10);
+}
+
+TEST(SimCommand, ABadVisionKeyIsRefusedBeforeAnyOutput) {
+  TempDir tmp;
+  const fs::path scen = tmp.path() / "bad.yaml";
+  write_text(scen,
+             "name: bad\n"
+             "arena: {xmin: 0, ymin: 0, xmax: 2, ymax: 2}\n"
+             "vision: {tags: {max_hamming: 3}}\n"
+             "robots:\n"
+             "  - {name: a, start: {x: 0.5, y: 1.0, yaw_deg: 0}, goal: {x: 1.5, y: 1.0}}\n");
+  const fs::path out = tmp.path() / "out";
+  const RunResult r = run("sim " + quote(scen.string()) + " --camera --out " + quote(out.string()));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err, "smbc: error: " + scen.string() + ": key 'vision.tags.max_hamming': must be 0, 1 or 2, got 3\n");
+  expect_no_outputs(out);
 }
 
 TEST(SimCommand, CameraOptionsNeedTheCamera) {
