@@ -208,6 +208,20 @@ TEST(Pipeline, BadFramesAreRefusedWithOneClearErrorAndOthersConverted) {
   EXPECT_NE(message(b.frame(0.0, 0), 0.05).find("is not after the previous frame's"), std::string::npos);
 }
 
+TEST(Pipeline, ANewGoalAtTheRobotStopsIt) {
+  Bench b;
+  vision::Pipeline p(b.camera, b.params(), b.config);
+  const auto& first = p.process(b.frame(0.0, 0), 0.0);
+  ASSERT_EQ(first.robots[0].status, vision::TrackStatus::Tracked);
+  p.set_goal(0, b.robots[0].pose.position());  // within goal_tolerance (5 cm) of where it is
+  EXPECT_EQ(p.robots()[0].goal, b.robots[0].pose.position());
+  const auto& out = p.process(b.frame(1.0 / 30.0, 1), 1.0 / 30.0);
+  EXPECT_TRUE(out.robots[0].control.trace.goal_reached);
+  EXPECT_EQ(out.robots[0].control.wheels.right, 0.0);
+  EXPECT_EQ(out.robots[0].control.wheels.left, 0.0);
+  EXPECT_FALSE(out.robots[1].control.trace.goal_reached);
+}
+
 TEST(Pipeline, RobotsSharingATagIdAreRefused) {
   Bench b;
   auto config = b.config;
