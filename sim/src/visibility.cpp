@@ -20,13 +20,30 @@ bool in_image(const calibration::Intrinsics& k, const Eigen::Vector2d& px) {
   return px.allFinite() && px.x() >= -0.5 && px.y() >= -0.5 && px.x() <= k.width - 0.5 && px.y() <= k.height - 0.5;
 }
 
-// Step 2 for one prism of `shape` and `height`: p at height pz, camera c.
-bool hides(const Shape& shape, double height, const Eigen::Vector3d& p, const Eigen::Vector3d& c) {
+// Step 2 for one prism of `height`: p seen from the camera c is hidden when the segment's height
+// where it last leaves the prism is below the top. cast(d, len): the distance from p along the
+// floor direction d (length len) to the prism's boundary, nullopt when it misses within len.
+template <class Cast>
+bool hides(const Cast& cast, double height, const Eigen::Vector3d& p, const Eigen::Vector3d& c) {
   const Vec2 d = c.head<2>() - p.head<2>();
   const double len = d.norm();
-  if (len < 1e-12) return contains(shape, p.head<2>()) && p.z() < height;
-  const auto hit = cast_ray(shape, p.head<2>(), d / len, len);
-  return hit && p.z() + (c.z() - p.z()) * (*hit / len) < height;
+  const auto hit = cast(d, len);
+  return hit && p.z() + (c.z() - p.z()) * (len > 0.0 ? *hit / len : 0.0) < height;
+}
+
+bool shape_hides(const Shape& shape, double height, const Eigen::Vector3d& p, const Eigen::Vector3d& c) {
+  const Vec2 q = p.head<2>();
+  return hides(
+      [&](const Vec2& d, double len) -> std::optional<double> {
+        if (len < 1e-12) return contains(shape, q) ? std::optional<double>(0.0) : std::nullopt;  // straight below
+        return cast_ray(shape, q, d / len, len);
+      },
+      height, p, c);
+}
+
+bool grid_hides(const core::OccupancyGrid& grid, double height, const Eigen::Vector3d& p, const Eigen::Vector3d& c) {
+  return hides([&](const Vec2& d, double len) { return core::cast_ray(grid, p.head<2>(), std::atan2(d.y(), d.x()), len); },
+               height, p, c);
 }
 
 }  // namespace
@@ -46,18 +63,14 @@ double tag_visible_fraction(const calibration::CameraModel& camera, const World&
       if (!px || !in_image(k, *px)) continue;
       bool hidden = false;
       for (std::size_t i = 0; i < world.obstacles.size() && !hidden; ++i)
-        hidden = hides(world.obstacles[i], look_of(world.obstacle_looks, i).height, p, c);
+        hidden = shape_hides(world.obstacles[i], look_of(world.obstacle_looks, i).height, p, c);
       for (std::size_t i = 0; i < world.moving.size() && !hidden; ++i)
-        hidden = hides(shape_at(world.moving[i], t), look_of(world.moving_looks, i).height, p, c);
-      for (std::size_t i = 0; i < world.grids.size() && !hidden; ++i) {
-        const Vec2 d = c.head<2>() - p.head<2>();
-        const double len = d.norm();
-        const auto hit = len > 1e-12 ? core::cast_ray(world.grids[i], p.head<2>(), std::atan2(d.y(), d.x()), len)
-                                     : std::optional<double>{};
-        hidden = hit && p.z() + (c.z() - p.z()) * (*hit / len) < look_of(world.grid_looks, i).height;
-      }
+        hidden = shape_hides(shape_at(world.moving[i], t), look_of(world.moving_looks, i).height, p, c);
+      for (std::size_t i = 0; i < world.grids.size() && !hidden; ++i)
+        hidden = grid_hides(world.grids[i], look_of(world.grid_looks, i).height, p, c);
       for (std::size_t j = 0; j < robots.size() && !hidden; ++j)
-        if (j != robot) hidden = hides(Circle{robots[j].pose.position(), robots[j].radius}, robots[j].look.height, p, c);
+        if (j != robot)
+          hidden = shape_hides(Circle{robots[j].pose.position(), robots[j].radius}, robots[j].look.height, p, c);
       if (!hidden) ++seen;
     }
   return static_cast<double>(seen) / (kLattice * kLattice);

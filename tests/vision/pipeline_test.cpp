@@ -5,16 +5,15 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
-#include <sstream>
 
 #include "smbc/core/angle.hpp"
 #include "smbc/core/input_error.hpp"
 #include "smbc/sim/renderer.hpp"
 #include "smbc/sim/scenario.hpp"
+#include "test_support.hpp"
 
 using namespace smbc;
 using Eigen::Vector2d;
@@ -249,16 +248,12 @@ TEST(Pipeline, OnTheSampleFindsTheRobotInEveryFrameWithinAMillimetre) {
   vision::Pipeline pipeline(camera, params, robots);
   cv::VideoCapture video((dir / "doors.mp4").string(), cv::CAP_FFMPEG);
   ASSERT_TRUE(video.isOpened());
-  std::ifstream gt(dir / "groundtruth.csv");
-  std::string line;
-  std::getline(gt, line);
+  const test::Csv gt = test::read_csv(dir / "groundtruth.csv");
   int frames = 0, visible = 0, found = 0, tracked = 0, observed = 0;
   double sq = 0.0, sq_yaw = 0.0, sq_obs = 0.0, sq_obs_yaw = 0.0, sq_floor = 0.0;
   cv::Mat frame;
-  while (video.read(frame) && std::getline(gt, line)) {
-    std::vector<double> v;
-    std::stringstream ss(line);
-    for (std::string c; std::getline(ss, c, ',');) v.push_back(std::stod(c));
+  for (const auto& v : gt.rows) {
+    ASSERT_TRUE(video.read(frame)) << "frame " << frames;
     ASSERT_EQ(v.size(), 17u);
     const auto& whole = pipeline.process(frame, v[15]);  // t_pose: mid-exposure
     const auto& out = whole.robots[0];
