@@ -36,6 +36,8 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d videoio h
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(Threads REQUIRED)
 
 # Installable CMake package (find_package(smbc)): install rules, smbc_install_library().
 include(${PROJECT_SOURCE_DIR}/cmake/smbcInstall.cmake)
@@ -45,13 +47,14 @@ add_subdirectory(control)
 add_subdirectory(calibration)
 add_subdirectory(vision)
 add_subdirectory(sim)
+add_subdirectory(io)
 add_subdirectory(apps)
 
 # The package: smbcTargets.cmake (smbc::core ... with the smbc:: namespace), smbcConfig.cmake (finds
 # the dependencies again) and smbcConfigVersion.cmake, under lib/cmake/smbc/.
 include(CMakePackageConfigHelpers)
 smbc_package_dependencies(SMBC_PACKAGE_OPENCV_COMPONENTS
-  TARGETS smbc_core smbc_control smbc_calibration smbc_vision smbc_sim smbc_apriltag)
+  TARGETS smbc_core smbc_control smbc_calibration smbc_vision smbc_sim smbc_io smbc_apriltag)
 list(JOIN SMBC_PACKAGE_OPENCV_COMPONENTS " " SMBC_PACKAGE_OPENCV_COMPONENTS)
 install(EXPORT smbcTargets NAMESPACE smbc:: FILE smbcTargets.cmake
         DESTINATION ${SMBC_INSTALL_CMAKEDIR} COMPONENT smbc_Development)

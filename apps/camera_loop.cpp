@@ -6,6 +6,7 @@
 
 #include "smbc/core/angle.hpp"
 #include "smbc/core/input_error.hpp"
+#include "smbc/core/stats.hpp"
 #include "smbc/sim/frame_clock.hpp"
 #include "smbc/sim/range_sensor.hpp"
 #include "smbc/sim/visibility.hpp"
@@ -36,22 +37,7 @@ vision::ColourClass colour_class(const sim::ObstacleLook& look, const std::strin
 
 }  // namespace
 
-vision::PipelineParams pipeline_params(const sim::Scenario& sc, const CameraLoopParams& p) {
-  vision::PipelineParams vp;
-  vp.detector.family = sc.robots.front().look.tag.family;
-  for (const auto& r : sc.robots)
-    if (r.look.tag.family != vp.detector.family)
-      core::fail_input("the camera finds one tag family at a time; the robots carry " + vp.detector.family + " and " +
-                       r.look.tag.family);
-  vp.sensor = sc.sensor;
-  vp.controller = sc.controller;
-  vp.latency = 0.03;
-  vp.nominal_dt = 1.0 / p.fps;
-  const auto& a = sc.world.arena;
-  vp.grid = {vp.grid.resolution, a.xmin, a.ymin, a.xmax, a.ymax};
-  vp.walls = a.walls;
-  // One class per look (missing looks take the defaults); the same look twice, one class.
-  const auto& w = sc.world;
+std::vector<vision::ColourClass> world_colour_classes(const sim::World& w) {
   std::vector<std::pair<sim::ObstacleLook, std::string>> looks;
   auto add = [&](const std::vector<sim::ObstacleLook>& given, std::size_t count, const std::string& key) {
     for (std::size_t i = 0; i < count; ++i)
@@ -60,14 +46,37 @@ vision::PipelineParams pipeline_params(const sim::Scenario& sc, const CameraLoop
   add(w.obstacle_looks, w.obstacles.size(), "obstacles");
   add(w.moving_looks, w.moving.size(), "moving");
   add(w.grid_looks, w.grids.size(), "maps");
-  vp.obstacles.classes.clear();
+  std::vector<vision::ColourClass> classes;
   for (std::size_t i = 0; i < looks.size(); ++i) {
     const auto& [look, key] = looks[i];
     const bool seen = std::any_of(looks.begin(), looks.begin() + static_cast<std::ptrdiff_t>(i), [&](const auto& o) {
       return o.first.colour == look.colour && o.first.height == look.height;
     });
-    if (!seen) vp.obstacles.classes.push_back(colour_class(look, key));
+    if (!seen) classes.push_back(colour_class(look, key));
   }
+  return classes;
+}
+
+vision::PipelineParams pipeline_params(const std::vector<sim::RobotSpec>& robots, const core::RayLayout& sensor,
+                                       const control::ControllerParams& controller, const sim::Arena& a) {
+  vision::PipelineParams vp;
+  vp.detector.family = robots.front().look.tag.family;
+  for (const auto& r : robots)
+    if (r.look.tag.family != vp.detector.family)
+      core::fail_input("the camera finds one tag family at a time; the robots carry " + vp.detector.family + " and " +
+                       r.look.tag.family);
+  vp.sensor = sensor;
+  vp.controller = controller;
+  vp.latency = 0.03;
+  vp.grid = {vp.grid.resolution, a.xmin, a.ymin, a.xmax, a.ymax};
+  vp.walls = a.walls;
+  return vp;
+}
+
+vision::PipelineParams pipeline_params(const sim::Scenario& sc, const CameraLoopParams& p) {
+  vision::PipelineParams vp = pipeline_params(sc.robots, sc.sensor, sc.controller, sc.world.arena);
+  vp.nominal_dt = 1.0 / p.fps;
+  vp.obstacles.classes = world_colour_classes(sc.world);
   if (sc.vision) vision::read_pipeline_params(sc.vision, "vision", sc.source, vp);
   if (p.latency) vp.latency = *p.latency;
   return vp;
@@ -176,15 +185,8 @@ nlohmann::json CameraLoop::summary() const {
   j["yaw_rmse_deg"] = or_null(estimated_ ? core::rad_to_deg(std::sqrt(sq_yaw_ / estimated_)) : nan);
   j["detection_rate"] = or_null(visible_ ? static_cast<double>(found_) / visible_ : nan);
   j["fully_visible_tags"] = visible_;
-  auto percentile = [&](double q) {
-    if (range_errors_.empty()) return nan;
-    std::vector<double> e = range_errors_;
-    const auto k = static_cast<std::ptrdiff_t>(std::ceil(q * static_cast<double>(e.size()))) - 1;
-    std::nth_element(e.begin(), e.begin() + k, e.end());
-    return e[static_cast<std::size_t>(k)];
-  };
-  j["range_error_p50_m"] = or_null(percentile(0.5));
-  j["range_error_p95_m"] = or_null(percentile(0.95));
+  j["range_error_p50_m"] = or_null(core::percentile(range_errors_, 0.5));
+  j["range_error_p95_m"] = or_null(core::percentile(range_errors_, 0.95));
   j["range_readings"] = range_errors_.size();
   return j;
 }

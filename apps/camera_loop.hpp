@@ -35,7 +35,16 @@ struct CameraLoopParams {
 // grid's extent and walls) and obstacle colours, then its vision: map (vision/pipeline_config.hpp)
 // over them, then the latency given. Throws core::InputError.
 vision::PipelineParams pipeline_params(const sim::Scenario& sc, const CameraLoopParams& p);
+// What every run of the pipeline takes from its robots' config: the robots' tag family (one for
+// all), the sensor layout, the controller, and the arena as the grid's extent and walls; latency
+// 0.03 s. Throws core::InputError.
+vision::PipelineParams pipeline_params(const std::vector<sim::RobotSpec>& robots, const core::RayLayout& sensor,
+                                       const control::ControllerParams& controller, const sim::Arena& arena);
 std::vector<vision::PipelineRobot> pipeline_robots(const std::vector<sim::RobotSpec>& robots);
+// One colour class per obstacle look of the world (missing looks take the defaults; the same look
+// twice, one class): its hue +-10. Throws core::InputError for a look the camera cannot tell from
+// the floor.
+std::vector<vision::ColourClass> world_colour_classes(const sim::World& w);
 
 // One robot's estimate when a tick's command was chosen, for log.csv.
 struct RobotEstimate {

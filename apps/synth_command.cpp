@@ -13,6 +13,8 @@
 #include <yaml-cpp/yaml.h>
 
 #include "arguments.hpp"
+#include "camera_loop.hpp"
+#include "frame_sink.hpp"
 #include "smbc/calibration/tag_family.hpp"
 #include "smbc/calibration/tag_page.hpp"
 #include "smbc/core/atomic_file.hpp"
@@ -22,6 +24,7 @@
 #include "smbc/sim/renderer.hpp"
 #include "smbc/sim/simulation.hpp"
 #include "smbc/sim/visibility.hpp"
+#include "smbc/vision/pipeline_config.hpp"
 
 namespace smbc::apps {
 
@@ -40,84 +43,6 @@ struct SynthOptions {
   std::string format = "mp4";
   std::string controller;
   double duration = 0.0;
-};
-
-// --size WIDTHxHEIGHT, each side 16..8192 px; on bad input, {} and the problem in `problem`.
-cv::Size parse_size(const std::string& s, std::string& problem) {
-  std::smatch m;
-  if (!std::regex_match(s, m, std::regex(R"((\d{1,5})x(\d{1,5}))"))) {
-    problem = "expected WIDTHxHEIGHT, e.g. 1280x720, got '" + s + "'";
-    return {};
-  }
-  const int w = std::stoi(m[1]), h = std::stoi(m[2]);
-  if (w < 16 || h < 16 || w > 8192 || h > 8192) {
-    problem = "each side must be 16..8192 px";
-    return {};
-  }
-  return {w, h};
-}
-
-cv::Size parse_size(const std::string& s) {
-  std::string problem;
-  const cv::Size size = parse_size(s, problem);
-  if (!problem.empty()) core::fail_argument("--size", problem);
-  return size;
-}
-
-// Frames go to a temporary file or folder beside the target and are renamed at the end.
-class FrameSink {
- public:
-  // mp4: DIR/NAME.mp4; png: DIR/frames/frame_NNNNNN.png.
-  FrameSink(const fs::path& dir, const std::string& name, const std::string& format, double fps, cv::Size size)
-      : format_(format) {
-    const std::string tag = ".tmp" + std::to_string(::getpid());
-    if (format == "mp4") {
-      target_ = dir / (name + ".mp4");
-      temp_ = dir / (name + tag + ".mp4");
-      // H.264 where OpenCV's FFmpeg has an encoder for it, else MPEG-4 part 2.
-      for (const char* cc : {"avc1", "mp4v"}) {
-        writer_.open(temp_.string(), cv::CAP_FFMPEG, cv::VideoWriter::fourcc(cc[0], cc[1], cc[2], cc[3]), fps, size);
-        if (writer_.isOpened()) break;
-      }
-      if (!writer_.isOpened())
-        throw std::runtime_error("cannot open an mp4 writer (OpenCV's FFmpeg backend) for '" + target_.string() + "'");
-    } else {
-      target_ = dir / "frames";
-      temp_ = dir / ("frames" + tag);
-      fs::create_directories(temp_);
-    }
-  }
-  ~FrameSink() {
-    if (!done_) {
-      writer_.release();
-      std::error_code ec;
-      fs::remove_all(temp_, ec);
-    }
-  }
-  void write(const cv::Mat& frame, std::uint64_t index) {
-    if (format_ == "mp4") {
-      writer_.write(frame);
-    } else {
-      std::ostringstream name;
-      name << "frame_" << std::setw(6) << std::setfill('0') << index << ".png";
-      if (!cv::imwrite((temp_ / name.str()).string(), frame))
-        throw std::runtime_error("cannot write frame " + name.str());
-    }
-  }
-  void commit() {
-    writer_.release();
-    std::error_code ec;
-    fs::remove_all(target_, ec);
-    fs::rename(temp_, target_);
-    done_ = true;
-  }
-  const fs::path& target() const { return target_; }
-
- private:
-  std::string format_;
-  fs::path target_, temp_;
-  cv::VideoWriter writer_;
-  bool done_ = false;
 };
 
 // A scenario name as a file name inside the output folder: letters, digits, '-', '_' and inner
@@ -215,7 +140,21 @@ void run_synth(const SynthOptions& o) {
   AtomicFile world(dir / "scenario.yaml");
   world.stream() << relocated_scenario(o.scenario, dir);
   AtomicFile robots(dir / "robots.yaml");
-  robots.stream() << sim::robots_yaml(sc);
+  // The obstacle colours the pipeline needs to run on these frames (smbc run), unless the
+  // scenario's vision: map gives its own.
+  // scenario's vision: map gives its own (checked first: it is written as it is). A world whose
+  // obstacles the camera cannot tell from the floor gets no classes: robots.yaml must be given some.
+  YAML::Node vision(YAML::NodeType::Map);
+  if (sc.vision) {
+    vision::PipelineParams checked;
+    vision::read_pipeline_params(sc.vision, "vision", sc.source, checked);
+    vision = YAML::Clone(sc.vision);
+  }
+  if (!vision["obstacles"] || !vision["obstacles"]["classes"]) try {
+      vision["obstacles"]["classes"] = vision::colour_classes_yaml(world_colour_classes(sc.world));
+    } catch (const core::InputError&) {
+    }
+  robots.stream() << sim::robots_yaml(sc, vision);
   try {
     AtomicFile::commit_all({&gt, &world, &robots});
   } catch (...) {

@@ -53,7 +53,7 @@ function(smbc_package_dependencies out_var)
       endwhile()
       if(name MATCHES "^opencv_([a-z0-9_]+)$")
         list(APPEND components ${CMAKE_MATCH_1})
-      elseif(NOT name MATCHES "^(smbc_[a-z_]+|smbc::[a-z_]+|Eigen3::Eigen|yaml-cpp)$")
+      elseif(NOT name MATCHES "^(smbc_[a-z_]+|smbc::[a-z_]+|Eigen3::Eigen|yaml-cpp|nlohmann_json::nlohmann_json|fmt::fmt|mosquitto|Threads::Threads)$")
         message(WARNING "smbc package: ${target} links '${dep}', which cmake/smbcConfig.cmake.in "
                         "does not find for the consumers of the installed package: add it there.")
       endif()

@@ -130,13 +130,16 @@ ControlOutput Controller::step(const ControlInput& in) {
   }
   if (!t_start_) t_start_ = in.t;
 
-  const double goal_distance = (in.goal - in.pose.position()).norm();
+  const Vec2 to_goal = in.goal - in.pose.position();
+  const double goal_distance = to_goal.norm();
   const double ignore_beyond = params_.goal_mask && params_.kind != ControllerKind::PotentialField
                                    ? goal_distance + robot_.body_radius + params_.oa.stop_margin
                                    : std::numeric_limits<double>::infinity();
   const Perception per{in.t, in.dt, in.pose, in.goal, robot_,
                        obstacle_force(in.ranges, in.pose.yaw, params_.k_rep, ignore_beyond)};
   out.trace.f_obs = per.obstacles.force.norm();
+  if (out.trace.f_obs > 0.0) out.trace.f_obs_dir = std::atan2(per.obstacles.force.y(), per.obstacles.force.x());
+  if (goal_distance > 0.0) out.trace.f_atr_dir = std::atan2(to_goal.y(), to_goal.x());
   out.trace.min_range = per.obstacles.min_range;
 
   if (goal_distance < params_.goal_tolerance) reached_ = true;
@@ -159,7 +162,7 @@ ControlOutput Controller::step(const ControlInput& in) {
     v_ref *= 1.0 - (1.0 - params_.velocity.obstacle_min_scale) * p;
   }
   out.trace.v_ref = v_ref;
-  out.wheels = motion_.step(in.pose, v_ref, out.trace.phi_ref, in.dt);
+  out.wheels = motion_.step(in.pose, v_ref, out.trace.phi_ref, in.dt, in.applied);
   return out;
 }
 

@@ -31,11 +31,18 @@ WheelSpeeds saturate_wheels(const WheelControls& u, const WheelSpeeds& last, con
   return w;
 }
 
-WheelSpeeds MotionController::step(const Pose2& pose, double v_ref, double phi_ref, double dt) {
+WheelSpeeds MotionController::step(const Pose2& pose, double v_ref, double phi_ref, double dt,
+                                   const std::optional<WheelSpeeds>& applied) {
   const Vec2 p = pose.position();
   if (!started_) {
     ref_ = p;
     started_ = true;
+  }
+  if (applied && started_) {
+    const WheelControls a = controls_from_wheels(*applied);
+    u1_.u = a.u1;
+    u2_.u = a.u2;
+    last_ = *applied;
   }
   // Eq. 2, one explicit Euler step of the reference point.
   ref_ += v_ref * dt * Vec2(std::cos(phi_ref), std::sin(phi_ref));
@@ -56,9 +63,9 @@ WheelSpeeds MotionController::step(const Pose2& pose, double v_ref, double phi_r
   const WheelControls u{smc_step(u1_, sigma_r, 0.5, params_.d_r, dt),
                         smc_step(u2_, sigma_phi, 1.0 / robot_.axle_length, params_.d_phi, dt)};
   const WheelSpeeds w = saturate_wheels(u, last_, robot_, dt);
-  const WheelControls applied = controls_from_wheels(w);
-  u1_ = {applied.u1, sigma_r};
-  u2_ = {applied.u2, sigma_phi};
+  const WheelControls sent = controls_from_wheels(w);
+  u1_ = {sent.u1, sigma_r};
+  u2_ = {sent.u2, sigma_phi};
   last_ = w;
   return w;
 }

@@ -60,6 +60,17 @@ Pose2 integrate_pose(const Pose2& q, const BodyVelocity& vel, double dt) {
   return {q.x + dx, q.y + dy, core::wrap_angle(q.yaw + dyaw)};
 }
 
+WheelSpeeds wheel_speeds_between(const Pose2& a, const Pose2& b, double dt, const RobotConfig& robot) {
+  const double dyaw = core::wrap_angle(b.yaw - a.yaw);
+  const double mid = a.yaw + 0.5 * dyaw;
+  const double along = (b.x - a.x) * std::cos(mid) + (b.y - a.y) * std::sin(mid);
+  // chord = arc * sin(dyaw/2) / (dyaw/2)
+  const double half = 0.5 * dyaw;
+  const double arc = std::abs(half) < 1e-9 ? along : along * half / std::sin(half);
+  const double v = arc / dt, omega = dyaw / dt;
+  return {v + 0.5 * omega * robot.axle_length, v - 0.5 * omega * robot.axle_length};
+}
+
 ArcJacobians arc_jacobians(const Pose2& q, const BodyVelocity& vel, double dt) {
   const ArcFactors f = arc_factors(vel.omega * dt);
   const double c = std::cos(q.yaw), s = std::sin(q.yaw);

@@ -57,17 +57,7 @@ ObstacleLook read_look(core::MapReader& r) {
 
 void read_world(core::MapReader& top, World& w, const std::filesystem::path& dir) {
   const std::string& file = top.file();
-  if (YAML::Node a = top.optional_node("arena")) {
-    core::MapReader r(a, "arena", file);
-    w.arena.xmin = r.number("xmin", w.arena.xmin);
-    w.arena.ymin = r.number("ymin", w.arena.ymin);
-    w.arena.xmax = r.number("xmax", w.arena.xmax);
-    w.arena.ymax = r.number("ymax", w.arena.ymax);
-    w.arena.walls = r.boolean("walls", w.arena.walls);
-    r.done();
-    if (!(w.arena.xmax > w.arena.xmin)) r.fail("xmax", "must be greater than arena.xmin");
-    if (!(w.arena.ymax > w.arena.ymin)) r.fail("ymax", "must be greater than arena.ymin");
-  }
+  if (YAML::Node a = top.optional_node("arena")) w.arena = read_arena(a, file, w.arena);
   if (YAML::Node obs = top.optional_node("obstacles")) {
     if (!obs.IsSequence()) core::fail_key(file, "obstacles", "must be a list");
     for (std::size_t i = 0; i < obs.size(); ++i) {
@@ -119,6 +109,38 @@ void read_world(core::MapReader& top, World& w, const std::filesystem::path& dir
 }
 
 }  // namespace
+
+Arena read_arena(const YAML::Node& node, const std::string& file, Arena a) {
+  core::MapReader r(node, "arena", file);
+  a.xmin = r.number("xmin", a.xmin);
+  a.ymin = r.number("ymin", a.ymin);
+  a.xmax = r.number("xmax", a.xmax);
+  a.ymax = r.number("ymax", a.ymax);
+  a.walls = r.boolean("walls", a.walls);
+  r.done();
+  if (!(a.xmax > a.xmin)) r.fail("xmax", "must be greater than arena.xmin");
+  if (!(a.ymax > a.ymin)) r.fail("ymax", "must be greater than arena.ymin");
+  return a;
+}
+
+RangeSensorParams read_sensor(const YAML::Node& node, const std::string& file, bool noise, RangeSensorParams s) {
+  core::MapReader r(node, "sensor", file);
+  s.rays = r.integer("rays", s.rays);
+  s.fov = core::deg_to_rad(r.positive("fov_deg", core::rad_to_deg(s.fov)));
+  if (YAML::Node b = r.optional_node("bearings_deg")) {
+    if (!b.IsSequence() || b.size() == 0) r.fail("bearings_deg", "must be a non-empty list of angles in degrees");
+    s.bearings.clear();
+    for (std::size_t i = 0; i < b.size(); ++i)
+      s.bearings.push_back(core::deg_to_rad(core::as_number(b[i], file, index_key(r.key_path("bearings_deg"), i))));
+  }
+  s.max_range = r.positive("max_range", s.max_range);
+  if (noise) {
+    s.noise_std = r.non_negative("noise_std", s.noise_std);
+    s.dropout = r.non_negative("dropout", s.dropout);
+  }
+  r.done();
+  return s;
+}
 
 namespace {
 
@@ -211,7 +233,7 @@ YAML::Emitter& name(YAML::Emitter& out, const char* key, std::string_view v) {
 
 }  // namespace
 
-std::string robots_yaml(const Scenario& sc) {
+std::string robots_yaml(const Scenario& sc, const YAML::Node& vision) {
   const auto& c = sc.controller;
   YAML::Emitter out;
   out << YAML::Comment("Robots and controller of scenario '" + sc.name + "', written by smbc.");
@@ -238,6 +260,22 @@ std::string robots_yaml(const Scenario& sc) {
   num(out, "lookahead", c.motion.lookahead);
   num(out, "max_ref_error", c.motion.max_ref_error);
   out << YAML::EndMap;
+  const auto& sn = sc.sensor;
+  out << YAML::Key << "sensor" << YAML::Value << YAML::Flow << YAML::BeginMap;
+  if (sn.bearings.empty()) {
+    out << YAML::Key << "rays" << YAML::Value << sn.rays;
+    deg(out, "fov_deg", sn.fov);
+  } else {
+    out << YAML::Key << "bearings_deg" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+    for (double b : sn.bearings) out << core::format_number(core::rad_to_deg(b), 15);
+    out << YAML::EndSeq;
+  }
+  num(out, "max_range", sn.max_range) << YAML::EndMap;
+  const auto& a = sc.world.arena;
+  out << YAML::Key << "arena" << YAML::Value << YAML::Flow << YAML::BeginMap;
+  num(num(num(num(out, "xmin", a.xmin), "ymin", a.ymin), "xmax", a.xmax), "ymax", a.ymax);
+  out << YAML::Key << "walls" << YAML::Value << a.walls << YAML::EndMap;
+  if (vision.IsDefined() && !vision.IsNull()) out << YAML::Key << "vision" << YAML::Value << vision;
   out << YAML::Key << "robots" << YAML::Value << YAML::BeginSeq;
   for (const auto& r : sc.robots) {
     const auto& k = r.config;
@@ -344,8 +382,17 @@ RobotsFile load_robots_yaml(const std::filesystem::path& path) {
   }
   const YAML::Node robots = top.node("robots");
   if (!robots.IsSequence() || robots.size() == 0) core::fail_key(file, "robots", "must be a non-empty list");
+  if (YAML::Node sn = top.optional_node("sensor")) out.sensor = read_sensor(sn, file, false);
+  try {
+    validate(RangeSensorParams{out.sensor});
+  } catch (const core::InputError& e) {
+    throw e.located(file);
+  }
+  if (YAML::Node a = top.optional_node("arena")) out.arena = read_arena(a, file);
+  out.vision = top.optional_node("vision");
   for (std::size_t i = 0; i < robots.size(); ++i) {
     core::MapReader r(robots[i], index_key("robots", i), file);
+    out.links.push_back(r.optional_node("link"));
     out.robots.push_back(read_robot_spec(r, {}, i, false));
     r.done();
     try {
@@ -376,21 +423,7 @@ Scenario load_scenario(const std::filesystem::path& path) {
     s.controller = read_controller_params(r);
     r.done();
   }
-  if (YAML::Node sn = top.optional_node("sensor")) {
-    core::MapReader r(sn, "sensor", file);
-    s.sensor.rays = r.integer("rays", s.sensor.rays);
-    s.sensor.fov = core::deg_to_rad(r.positive("fov_deg", core::rad_to_deg(s.sensor.fov)));
-    if (YAML::Node b = r.optional_node("bearings_deg")) {
-      if (!b.IsSequence() || b.size() == 0) r.fail("bearings_deg", "must be a non-empty list of angles in degrees");
-      for (std::size_t i = 0; i < b.size(); ++i)
-        s.sensor.bearings.push_back(
-            core::deg_to_rad(core::as_number(b[i], file, index_key(r.key_path("bearings_deg"), i))));
-    }
-    s.sensor.max_range = r.positive("max_range", s.sensor.max_range);
-    s.sensor.noise_std = r.non_negative("noise_std", s.sensor.noise_std);
-    s.sensor.dropout = r.non_negative("dropout", s.sensor.dropout);
-    r.done();
-  }
+  if (YAML::Node sn = top.optional_node("sensor")) s.sensor = read_sensor(sn, file, true);
   if (YAML::Node cn = top.optional_node("camera")) {
     core::MapReader r(cn, "camera", file);
     if (r.has("file")) {

@@ -137,3 +137,26 @@ TEST(Plant, ArcJacobianContinuousWhereTheSeriesTakesOver) {
     }
   }
 }
+
+// wheel_speeds_between inverts integrate_pose (eq. 1 both ways) for arcs of either sign,
+// straight runs and reversing, and ignores a sideways error in the second pose.
+TEST(Plant, WheelSpeedsBetweenInvertsTheArc) {
+  RobotConfig robot;
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> speed(-robot.max_wheel_speed, robot.max_wheel_speed), yaw(-M_PI, M_PI);
+  for (int trial = 0; trial < 200; ++trial) {
+    const WheelSpeeds w{speed(rng), trial % 10 == 0 ? 0.0 : speed(rng)};
+    const WheelSpeeds straight = trial % 10 == 0 ? WheelSpeeds{w.right, w.right} : w;
+    const Pose2 a{0.3, -0.2, yaw(rng)};
+    const double dt = 1.0 / 30.0;
+    const Pose2 b = integrate_pose(a, body_velocity(straight, robot.axle_length), dt);
+    const WheelSpeeds back = wheel_speeds_between(a, b, dt, robot);
+    EXPECT_NEAR(back.right, straight.right, 1e-9) << trial;
+    EXPECT_NEAR(back.left, straight.left, 1e-9) << trial;
+  }
+  // 1 mm sideways at the end changes the speed by well under 1 mm/s.
+  const Pose2 a{0, 0, 0};
+  const WheelSpeeds sideways = wheel_speeds_between(a, {0.01, 0.001, 0}, 0.1, robot);
+  EXPECT_NEAR(sideways.right, 0.1, 1e-9);
+  EXPECT_NEAR(sideways.left, 0.1, 1e-9);
+}

@@ -698,8 +698,20 @@ TEST(RobotsYaml, EveryFieldReadsBackWithAwkwardNames) {
     c.velocity.v_max = u(0.1, 0.5);
     c.oa.d_safe = 0.4 + c.oa.stop_margin + 0.01 + u(0, 1);
 
+    s.sensor.rays = 1 + static_cast<int>(rng() % 100);
+    s.sensor.fov = u(0.1, 6.28);
+    s.sensor.max_range = u(0.1, 5);
+    s.world.arena = {u(-3, 0), u(-3, 0), u(1, 4), u(1, 4), trial % 2 == 0};
     const fs::path f = tmp.write("robots" + std::to_string(trial) + ".yaml", robots_yaml(s));
     const RobotsFile back = load_robots_yaml(f);
+    EXPECT_EQ(back.sensor.rays, s.sensor.rays);
+    EXPECT_NEAR(back.sensor.fov, s.sensor.fov, 1e-14);
+    EXPECT_EQ(back.sensor.max_range, s.sensor.max_range);
+    ASSERT_TRUE(back.arena);
+    EXPECT_EQ(back.arena->xmin, s.world.arena.xmin);
+    EXPECT_EQ(back.arena->ymax, s.world.arena.ymax);
+    EXPECT_EQ(back.arena->walls, s.world.arena.walls);
+    EXPECT_FALSE(back.vision);
     const auto& b = back.controller;
     EXPECT_EQ(b.kind, c.kind);
     EXPECT_EQ(b.k_rep, c.k_rep);

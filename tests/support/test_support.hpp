@@ -158,4 +158,35 @@ inline Csv read_csv(const fs::path& p) {
   return csv;
 }
 
+// A CSV file with a header row, its cells as text, for logs with names and statuses in them.
+struct Table {
+  std::vector<std::string> columns;
+  std::vector<std::vector<std::string>> rows;
+
+  std::size_t column(const std::string& name) const {
+    const auto it = std::find(columns.begin(), columns.end(), name);
+    if (it == columns.end()) throw std::runtime_error("no column '" + name + "'");
+    return static_cast<std::size_t>(it - columns.begin());
+  }
+  const std::string& cell(std::size_t row, const std::string& name) const { return rows.at(row).at(column(name)); }
+  double number(std::size_t row, const std::string& name) const { return std::stod(cell(row, name)); }
+};
+
+inline Table read_table(const fs::path& p) {
+  auto split = [](const std::string& line) {
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) cells.push_back(cell);
+    if (!line.empty() && line.back() == ',') cells.emplace_back();
+    return cells;
+  };
+  Table t;
+  std::ifstream in(p);
+  std::string line;
+  if (std::getline(in, line)) t.columns = split(line);
+  while (std::getline(in, line)) t.rows.push_back(split(line));
+  return t;
+}
+
 }  // namespace smbc::test

@@ -11,6 +11,7 @@
 
 #include "smbc/core/angle.hpp"
 #include "smbc/core/input_error.hpp"
+#include "overhead_camera.hpp"
 #include "smbc/sim/renderer.hpp"
 #include "smbc/sim/scenario.hpp"
 #include "test_support.hpp"
@@ -21,15 +22,7 @@ using Eigen::Vector2d;
 namespace {
 
 struct Bench {
-  calibration::CameraModel camera = calibration::CameraModel::from_rig([] {
-    calibration::OverheadRig rig;
-    rig.height = 2.2;
-    rig.hfov = 1.3;
-    rig.width = 960;
-    rig.height_px = 540;
-    rig.target = {1.0, 1.0};
-    return rig;
-  }());
+  calibration::CameraModel camera = test::overhead_camera();
   sim::World world = [] {
     sim::World w;
     w.arena = {0.0, 0.0, 2.0, 2.0, true};

@@ -195,18 +195,18 @@ void Pipeline::control_robots(double t, double dt) {
     } else {
       r.scan.clear();
     }
-    r.control = controllers_[i].step({t_cmd, dt, r.command_pose, pose.has_value(), robots_[i].goal, r.scan});
+    control::ControlInput in{t_cmd, dt, r.command_pose, pose.has_value(), robots_[i].goal, r.scan, std::nullopt};
+    std::optional<control::WheelSpeeds> measured;
+    if (!params_.robots_follow_commands && r.observed && seen_before_[i]) {
+      measured = control::wheel_speeds_between(seen_before_[i]->pose, last_seen_[i]->pose,
+                                               last_seen_[i]->t - seen_before_[i]->t, robots_[i].config);
+      in.applied = measured;  // the recorded robot's own motion, not our last command
+    }
+    r.control = controllers_[i].step(in);
     if (params_.robots_follow_commands) {
       trackers_[i].command(t_cmd, r.control.wheels);
-    } else if (r.observed && seen_before_[i]) {
-      // The body velocity of the last two observations (eq. 1 inverted: v_R,L = v +- omega L / 2).
-      const Seen& a = *seen_before_[i];
-      const Seen& b = *last_seen_[i];
-      const double span = b.t - a.t;
-      const Eigen::Vector2d step = b.pose.position() - a.pose.position();
-      const double v = step.dot(Eigen::Vector2d(std::cos(b.pose.yaw), std::sin(b.pose.yaw))) / span;
-      const double half = core::wrap_angle(b.pose.yaw - a.pose.yaw) / span * robots_[i].config.axle_length / 2.0;
-      trackers_[i].command(t, {v + half, v - half});
+    } else if (measured) {
+      trackers_[i].command(t, *measured);
     }
   }
 }

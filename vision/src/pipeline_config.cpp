@@ -2,6 +2,7 @@
 
 #include <array>
 
+#include "smbc/core/format.hpp"
 #include "smbc/core/yaml_reader.hpp"
 
 namespace smbc::vision {
@@ -91,6 +92,24 @@ void read_pipeline_params(const YAML::Node& node, const std::string& key, const 
     const std::string field = e.key().rfind("detector.", 0) == 0 ? "tags." + e.key().substr(9) : e.key();
     throw e.located(file, key + "." + field);
   }
+}
+
+YAML::Node colour_classes_yaml(const std::vector<ColourClass>& classes) {
+  YAML::Node list(YAML::NodeType::Sequence);
+  for (const ColourClass& c : classes) {
+    YAML::Node n;
+    n["name"] = c.name;
+    n["height"] = core::format_exact(c.height);
+    for (const auto& [key, v] : {std::pair{"hsv_min", c.hsv_min}, std::pair{"hsv_max", c.hsv_max}}) {
+      YAML::Node t(YAML::NodeType::Sequence);
+      for (double x : v) t.push_back(core::format_exact(x));
+      t.SetStyle(YAML::EmitterStyle::Flow);
+      n[key] = t;
+    }
+    n.SetStyle(YAML::EmitterStyle::Flow);
+    list.push_back(n);
+  }
+  return list;
 }
 
 }  // namespace smbc::vision

@@ -21,6 +21,12 @@ controller:
   motion_d_phi: 4
   lookahead: 0.2
   max_ref_error: 0.1
+sensor: {rays: 16, fov_deg: 360, max_range: 0.8}
+arena: {xmin: 0, ymin: 0, xmax: 6, ymax: 4, walls: true}
+vision:
+  obstacles:
+    classes:
+      - {name: "obstacles[0].look", height: 0.15, hsv_min: [170, 102, 30], hsv_max: [10, 255, 255]}
 robots:
   - name: "agent"
     goal: {x: 5.5, y: 2}

@@ -68,6 +68,10 @@ struct ControlInput {
   bool pose_valid = true;  // false: the pose is lost, the command is zero
   Vec2 goal = Vec2::Zero();
   std::span<const RangeReading> ranges;
+  // The wheel speeds the robot actually ran at over the last period, when they are measured (a
+  // recording, whose robots never got these commands); unset: the last command, as saturated, is
+  // taken as applied. The sliding-mode steps must continue from what was applied (smc.hpp).
+  std::optional<WheelSpeeds> applied = std::nullopt;
 };
 
 // What one behaviour layer did in one tick.
@@ -93,6 +97,10 @@ struct ControlTrace {
   double a = 0.0;         // weight of OA (eq. 22)
   double b = 0.0;         // weight of DTG
   double f_obs = 0.0;     // |F_obs|
+  // Directions of the two forces (world frame, rad CCW from +x), for overlays: F_obs of eq. 9
+  // (away from the obstacles; 0 when |F_obs| = 0) and F_atr of eq. 10 (toward the goal; 0 at it).
+  double f_obs_dir = 0.0;
+  double f_atr_dir = 0.0;
   double min_range = 0.0; // m, +inf when nothing is sensed
   bool goal_reached = false;
   // One entry per layer, in priority order (the first claims first). Every layer is listed on

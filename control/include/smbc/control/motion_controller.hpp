@@ -11,6 +11,8 @@
 //      wheel speed and acceleration limits, turning first; the applied u feeds the next step.
 #pragma once
 
+#include <optional>
+
 #include "smbc/control/plant.hpp"
 #include "smbc/control/smc.hpp"
 #include "smbc/control/types.hpp"
@@ -30,8 +32,11 @@ class MotionController {
  public:
   MotionController(const MotionControllerParams& params, const RobotConfig& robot);
 
-  // One control period. Returns wheel speed references within the robot's limits.
-  WheelSpeeds step(const Pose2& pose, double v_ref, double phi_ref, double dt);
+  // One control period. Returns wheel speed references within the robot's limits. applied: the
+  // wheel speeds the robot really ran at since the last step, when measured; else the last
+  // returned ones (eq. 7 continues from the applied u).
+  WheelSpeeds step(const Pose2& pose, double v_ref, double phi_ref, double dt,
+                   const std::optional<WheelSpeeds>& applied = std::nullopt);
 
   // Forget the reference point and the history (after a stop or a lost pose).
   void reset();

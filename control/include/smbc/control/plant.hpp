@@ -2,8 +2,8 @@
 //   1. Wheels to body velocity: v = (v_R + v_L)/2, omega = (v_R - v_L)/L (eq. 1).
 //   2. Controls u1 = v_R + v_L, u2 = v_R - v_L, so r_dot = u1/2, phi_dot = u2/L (eq. 5).
 //   3. Back to wheels (eq. 8, sign erratum corrected, see below).
-//   4. Exact integration of a constant (v, omega) over one step (arc of a circle), and its
-//      Jacobians (for the vision tracker's EKF).
+//   4. Exact integration of a constant (v, omega) over one step (arc of a circle), its inverse
+//      (the motion between two observed poses) and its Jacobians (for the vision tracker's EKF).
 #pragma once
 
 #include <Eigen/Core>
@@ -33,6 +33,12 @@ WheelSpeeds wheels_from_controls(const WheelControls& u);
 
 // Integrates eq. 1 over dt with (v, omega) constant: an arc, exact, no drift for straight runs.
 Pose2 integrate_pose(const Pose2& q, const BodyVelocity& vel, double dt);
+
+// The inverse of integrate_pose: the constant (v, omega) of the arc from a to b in dt > 0, as
+// wheel speeds (eq. 1 inverted: v_R,L = v +- omega L / 2). The chord is projected on the arc's
+// mid-heading, so a sideways pose error does not count as speed; exact for a true arc whose turn
+// is under pi. For the motion of a robot seen in two frames.
+WheelSpeeds wheel_speeds_between(const Pose2& a, const Pose2& b, double dt, const RobotConfig& robot);
 
 // The Jacobians of integrate_pose(q, vel, dt), exact for every omega including 0.
 struct ArcJacobians {

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -63,20 +64,31 @@ calibration::CameraModel scenario_camera(const Scenario& s, std::optional<cv::Si
 // Reads and validates a scenario file; throws core::InputError with file, key and problem.
 Scenario load_scenario(const std::filesystem::path& file);
 
-// The parts of a scenario file's "controller" and "robot" maps, reusable by other configs.
+// The parts of a scenario file's maps reusable by other configs: "controller", "robot", "arena"
+// (over `a`) and "sensor" (over `s`; its noise keys only when `noise`).
+Arena read_arena(const YAML::Node& node, const std::string& file, Arena a = {});
+RangeSensorParams read_sensor(const YAML::Node& node, const std::string& file, bool noise, RangeSensorParams s = {});
 control::ControllerParams read_controller_params(core::MapReader& r, control::ControllerParams base = {});
 control::RobotConfig read_robot_config(core::MapReader& r, control::RobotConfig base = {});
 
-// The robots and controller of a scenario without its world, in the scenario file's keys (what a
-// run on recorded or live frames needs): every key read_controller_params and read_robot_config
-// read, written back, so that the two stay one mapping.
-std::string robots_yaml(const Scenario& s);
+// The robots, controller, sensor layout and arena of a scenario without its obstacles, in the
+// scenario file's keys (what a run on recorded or live frames needs): every key
+// read_controller_params and read_robot_config read, written back, so that the two stay one
+// mapping. `vision`, when given, is written as the file's vision: map.
+std::string robots_yaml(const Scenario& s, const YAML::Node& vision = {});
 
-// What robots.yaml holds: the controller and, per robot, name, goal, robot config and look (the
-// start and noise of RobotSpec are the simulator's and stay at their defaults).
+// What robots.yaml holds: the controller, the range sensor's layout, the table (the obstacle
+// grid's extent; unset: what the camera sees), and per robot name, goal, robot config and look (the
+// start and noise of RobotSpec are the simulator's and stay at their defaults). The maps read by
+// other modules are kept as written: `vision:` (vision::read_pipeline_params) and each robot's
+// `link:` (its serial line template, io::read_line_template); sim links neither.
 struct RobotsFile {
   control::ControllerParams controller;
+  core::RayLayout sensor;
+  std::optional<Arena> arena;
   std::vector<RobotSpec> robots;
+  YAML::Node vision;
+  std::vector<YAML::Node> links;  // per robot; null when it has none
 };
 // Reads robots.yaml as robots_yaml writes it; throws core::InputError with file, key and problem.
 RobotsFile load_robots_yaml(const std::filesystem::path& file);

@@ -28,4 +28,7 @@ namespace smbc::vision {
 void read_pipeline_params(const YAML::Node& node, const std::string& key, const std::string& file,
                           PipelineParams& params);
 
+// Colour classes as vision.obstacles.classes holds them (what `smbc synth` writes into robots.yaml).
+YAML::Node colour_classes_yaml(const std::vector<ColourClass>& classes);
+
 }  // namespace smbc::vision

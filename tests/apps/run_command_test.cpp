@@ -1,0 +1,282 @@
+// smbc run end to end: on the sample recording (commands against the controller on the true
+// poses), live through a GStreamer pipeline that plays the sample at its real rate (stopped by
+// SIGINT: the last command on every sink is zero), and bad input (one line, exit 2, no outputs).
+#include <arpa/inet.h>
+#include <gtest/gtest.h>
+#include <netinet/in.h>
+#include <poll.h>
+#include <sys/socket.h>
+
+#include <cmath>
+#include <csignal>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <opencv2/videoio.hpp>
+
+#include "smbc/control/controller.hpp"
+#include "smbc/control/plant.hpp"
+#include "smbc/core/angle.hpp"
+#include "smbc/sim/range_sensor.hpp"
+#include "smbc/sim/scenario.hpp"
+#include "test_support.hpp"
+
+namespace {
+
+using namespace smbc;
+using test::quote;
+using test::TempDir;
+namespace fs = std::filesystem;
+
+const fs::path kSample = fs::path(SMBC_SOURCE_DIR) / "datasets/samples/doors";
+
+std::string sample_args(const fs::path& out) {
+  return "run --video " + quote((kSample / "doors.mp4").string()) + " --calib " +
+         quote((kSample / "camera.yaml").string()) + " --config " + quote((kSample / "robots.yaml").string()) +
+         " --out " + quote(out.string());
+}
+
+// One run on the sample, shared by the tests that read its outputs.
+class RunOnSample : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new TempDir;
+    result_ = new test::RunResult(test::run(sample_args(dir_->path() / "out") + " --send " +
+                                            quote("csv:" + (dir_->path() / "commands.csv").string()) +
+                                            " --send jsonl:-"));
+  }
+  static void TearDownTestSuite() {
+    delete result_;
+    delete dir_;
+  }
+  static fs::path out() { return dir_->path() / "out"; }
+  static TempDir* dir_;
+  static test::RunResult* result_;
+};
+TempDir* RunOnSample::dir_ = nullptr;
+test::RunResult* RunOnSample::result_ = nullptr;
+
+TEST_F(RunOnSample, WritesTheWholeOutputSet) {
+  ASSERT_EQ(result_->exit_code, 0) << result_->err;
+  EXPECT_EQ(test::join(test::entries(out())), "log.csv, overlay.mp4, summary.json");
+  const auto summary = nlohmann::json::parse(test::read_text(out() / "summary.json"));
+  const test::Table gt = test::read_table(kSample / "groundtruth.csv");
+  EXPECT_EQ(summary["frames"].get<std::size_t>(), gt.rows.size());
+  EXPECT_EQ(summary["end"], "end_of_input");
+  EXPECT_FALSE(summary["interrupted"].get<bool>());
+  EXPECT_GE(summary["robots"][0]["detection_rate"].get<double>(), 0.99);
+  EXPECT_GT(summary["latency_ms"]["p50"].get<double>(), 0.0);
+  EXPECT_LE(summary["latency_ms"]["p50"].get<double>(), summary["latency_ms"]["p99"].get<double>());
+  // The overlay has a frame for every frame of the input.
+  cv::VideoCapture overlay((out() / "overlay.mp4").string(), cv::CAP_FFMPEG);
+  ASSERT_TRUE(overlay.isOpened());
+  EXPECT_EQ(static_cast<std::size_t>(overlay.get(cv::CAP_PROP_FRAME_COUNT)), gt.rows.size());
+  const test::Table log = test::read_table(out() / "log.csv");
+  EXPECT_EQ(log.rows.size(), gt.rows.size());
+}
+
+// Every sink's last command is zero (the end of the file), and the sinks carry what the log says.
+TEST_F(RunOnSample, TheLastCommandOnEverySinkIsZero) {
+  ASSERT_EQ(result_->exit_code, 0) << result_->err;
+  const test::Table csv = test::read_table(dir_->path() / "commands.csv");
+  const test::Table log = test::read_table(out() / "log.csv");
+  ASSERT_EQ(csv.rows.size(), log.rows.size() + 1);
+  const std::size_t last = csv.rows.size() - 1;
+  EXPECT_EQ(csv.cell(last, "status"), "stopped");
+  EXPECT_EQ(csv.number(last, "v_R"), 0.0);
+  EXPECT_EQ(csv.number(last, "v_L"), 0.0);
+  for (std::size_t i = 0; i < log.rows.size(); ++i) EXPECT_EQ(csv.number(i, "v_R"), log.number(i, "v_R")) << i;
+  std::vector<nlohmann::json> lines;
+  std::stringstream ss(result_->out);
+  for (std::string line; std::getline(ss, line);) lines.push_back(nlohmann::json::parse(line));
+  ASSERT_EQ(lines.size(), csv.rows.size());
+  EXPECT_EQ(lines.back()["status"], "stopped");
+  EXPECT_EQ(lines.back()["v_L"].get<double>(), 0.0);
+  EXPECT_EQ(lines.back()["robot"], "agent");
+}
+
+// The commands against the controller's on the true poses: the same controller stepped at the
+// frames' times on the ground truth's poses with exact ranges on the sample's world. The sliding-
+// mode motion controller switches its wheel speeds between their limits (chattering) on pose
+// differences as small as the pipeline's (0.4 mm, 0.3 degrees), so single ticks' wheel speeds do
+// not compare; what does: the behaviours' output (phi_ref, v_ref, smooth in the pose and the
+// ranges) and the wheel speeds averaged over 10 frames (the equivalent control of sliding-mode
+// theory, what moves the robot).
+TEST_F(RunOnSample, CommandsFollowTheControllerOnTheTruePoses) {
+  ASSERT_EQ(result_->exit_code, 0) << result_->err;
+  const sim::Scenario sc = sim::load_scenario(kSample / "scenario.yaml");
+  const test::Table gt = test::read_table(kSample / "groundtruth.csv");
+  const test::Table log = test::read_table(out() / "log.csv");
+  ASSERT_EQ(log.rows.size(), gt.rows.size());
+  control::Controller ctl(sc.controller, sc.robots[0].config);
+  sim::RangeSensorParams exact;
+  static_cast<core::RayLayout&>(exact) = sc.sensor;
+  std::mt19937_64 unused;
+  std::vector<double> phi_errors, v_errors, truth_right, truth_left, run_right, run_left;
+  double prev_t = 0.0;
+  control::Pose2 prev_pose;
+  for (std::size_t i = 0; i < gt.rows.size(); ++i) {
+    const double t = gt.number(i, "t_pose");
+    const auto scan = sim::sense(sc.world, t, {gt.number(i, "x"), gt.number(i, "y"), gt.number(i, "yaw")}, exact, {}, unused);
+    control::ControlInput in;
+    in.t = t;
+    in.dt = i == 0 ? 1.0 / 30.0 : t - prev_t;
+    in.pose = {gt.number(i, "x"), gt.number(i, "y"), gt.number(i, "yaw")};
+    in.goal = sc.robots[0].goal;
+    in.ranges = scan;
+    // As the pipeline does on a recording: the robot's own motion since the last frame.
+    if (i > 0)
+      in.applied = control::wheel_speeds_between(prev_pose, in.pose, t - prev_t, sc.robots[0].config);
+    const auto truth = ctl.step(in);
+    prev_t = t;
+    prev_pose = in.pose;
+    ASSERT_EQ(log.cell(i, "status"), "tracked") << "frame " << i;
+    phi_errors.push_back(std::abs(core::wrap_angle(truth.trace.phi_ref - log.number(i, "phi_ref"))));
+    v_errors.push_back(std::abs(truth.trace.v_ref - log.number(i, "v_ref")));
+    truth_right.push_back(truth.wheels.right);
+    truth_left.push_back(truth.wheels.left);
+    run_right.push_back(log.number(i, "v_R"));
+    run_left.push_back(log.number(i, "v_L"));
+  }
+  std::vector<double> wheel_errors;
+  const std::size_t window = 10;
+  for (std::size_t i = 0; i + window <= truth_right.size(); ++i) {
+    double dr = 0.0, dl = 0.0;
+    for (std::size_t k = i; k < i + window; ++k) {
+      dr += truth_right[k] - run_right[k];
+      dl += truth_left[k] - run_left[k];
+    }
+    wheel_errors.push_back(std::max(std::abs(dr), std::abs(dl)) / window);
+  }
+  auto stats = [](const char* what, std::vector<double>& e, double p50_max, double p95_max) {
+    std::sort(e.begin(), e.end());
+    const double p50 = e[e.size() / 2], p95 = e[e.size() * 95 / 100];
+    std::cerr << what << ": median " << p50 << ", p95 " << p95 << ", max " << e.back() << "\n";
+    EXPECT_LE(p50, p50_max) << what;
+    EXPECT_LE(p95, p95_max) << what;
+  };
+  stats("phi_ref (rad)", phi_errors, 0.02, 0.25);
+  stats("v_ref (m/s)", v_errors, 0.005, 0.02);
+  stats("wheel speeds over 10 frames (m/s)", wheel_errors, 0.05, 0.1);
+}
+
+// A child process whose pid the test knows (popen hides it): stdout and stderr to files.
+struct Child {
+  pid_t pid = -1;
+  int wait_exit() const {
+    int status = 0;
+    ::waitpid(pid, &status, 0);
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -WTERMSIG(status);
+  }
+};
+
+Child spawn(const std::string& args, const fs::path& out, const fs::path& err) {
+  const std::string cmd = "exec " + quote(SMBC_EXE) + " " + args + " >" + quote(out.string()) + " 2>" + quote(err.string());
+  Child c;
+  c.pid = ::fork();
+  if (c.pid == 0) {
+    ::execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  return c;
+}
+
+// A UDP socket on a free loopback port.
+struct UdpListener {
+  int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
+  int port = 0;
+  UdpListener() {
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    ::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a);
+    socklen_t n = sizeof a;
+    ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &n);
+    port = ntohs(a.sin_port);
+  }
+  ~UdpListener() { ::close(fd); }
+  // The datagrams that arrive within timeout_ms of each other.
+  std::vector<nlohmann::json> receive(int timeout_ms, std::size_t at_least = 0) const {
+    std::vector<nlohmann::json> got;
+    std::array<char, 65536> buf{};
+    pollfd p{fd, POLLIN, 0};
+    while (::poll(&p, 1, timeout_ms) > 0) {
+      const auto n = ::recv(fd, buf.data(), buf.size(), 0);
+      if (n > 0) got.push_back(nlohmann::json::parse(std::string(buf.data(), static_cast<std::size_t>(n))));
+      if (at_least && got.size() >= at_least) break;
+    }
+    return got;
+  }
+};
+
+// The live path: a GStreamer pipeline plays the sample at its real rate (appsink sync), smbc run
+// sends UDP and CSV; SIGINT after about a second: exit 130, zero last on both sinks, outputs whole.
+TEST(RunLive, GStreamerSourceStopsOnSigintWithZeroOnEverySink) {
+  TempDir tmp;
+  UdpListener udp;
+  const std::string pipeline = "filesrc location=" + (kSample / "doors.mp4").string() +
+                               " ! qtdemux ! avdec_h264 ! videoconvert ! video/x-raw,format=BGR ! appsink sync=true";
+  const fs::path csv = tmp.path() / "commands.csv";
+  Child c = spawn("run --camera " + quote(pipeline) + " --calib " + quote((kSample / "camera.yaml").string()) +
+                      " --config " + quote((kSample / "robots.yaml").string()) + " --out " +
+                      quote((tmp.path() / "out").string()) + " --no-window --send udp://127.0.0.1:" +
+                      std::to_string(udp.port) + " --send " + quote("csv:" + csv.string()),
+                  tmp.path() / "stdout.txt", tmp.path() / "stderr.txt");
+  // About a second of frames at 30 fps, then SIGINT.
+  const auto first = udp.receive(10000, 30);
+  ASSERT_GE(first.size(), 30u) << test::read_text(tmp.path() / "stderr.txt");
+  ::kill(c.pid, SIGINT);
+  EXPECT_EQ(c.wait_exit(), 130) << test::read_text(tmp.path() / "stderr.txt");
+  const auto rest = udp.receive(200);
+  ASSERT_FALSE(rest.empty());
+  EXPECT_EQ(rest.back()["status"], "stopped");
+  EXPECT_EQ(rest.back()["v_R"].get<double>(), 0.0);
+  EXPECT_EQ(rest.back()["wheel_L"].get<double>(), 0.0);
+  // Live frames came at the sample's rate, timed by the source's clock.
+  std::size_t moving = 0;
+  for (const auto& m : first) moving += m["v_R"].get<double>() != 0.0 ? 1 : 0;
+  EXPECT_GT(moving, 0u) << "no command moved the robot";
+  const test::Table cmds = test::read_table(csv);
+  ASSERT_FALSE(cmds.rows.empty());
+  EXPECT_EQ(cmds.cell(cmds.rows.size() - 1, "status"), "stopped");
+  EXPECT_EQ(cmds.number(cmds.rows.size() - 1, "v_L"), 0.0);
+  const auto summary = nlohmann::json::parse(test::read_text(tmp.path() / "out/summary.json"));
+  EXPECT_TRUE(summary["interrupted"].get<bool>());
+  EXPECT_TRUE(summary["live"].get<bool>());
+  EXPECT_GE(summary["frames"].get<int>(), 30);
+  test::expect_no_temp_files(tmp.path() / "out");
+}
+
+// Bad input: one line, exit 2, and no output folder.
+TEST(RunErrors, BadInputGivesOneLineAndExit2) {
+  TempDir tmp;
+  const std::string mp4 = test::read_text(kSample / "doors.mp4");
+  const fs::path empty = tmp.write("empty.mp4", ""), truncated = tmp.write("truncated.mp4", mp4.substr(0, mp4.size() / 3)),
+                 noise = tmp.write("noise.mp4", std::string(50000, '\x5a'));
+  const fs::path out = tmp.path() / "out";
+  const std::string calib = " --calib " + quote((kSample / "camera.yaml").string());
+  const std::string config = " --config " + quote((kSample / "robots.yaml").string());
+  const std::string rest = " --out " + quote(out.string());
+  struct Case {
+    std::string args, says;
+  };
+  const std::vector<Case> cases = {
+      {"run --video " + quote(empty.string()) + calib + config + rest, "--video: cannot decode"},
+      {"run --video " + quote(truncated.string()) + calib + config + rest, "--video:"},
+      {"run --video " + quote(noise.string()) + calib + config + rest, "--video: cannot decode"},
+      {"run --camera /dev/video99" + calib + config + rest, "--camera: cannot open /dev/video99"},
+      {"run --video " + quote(empty.string()) + " --calib " + quote((tmp.path() / "none.yaml").string()) + config + rest,
+       "--calib"},
+      {sample_args(out) + " --send tcp://x:1", "--send"},
+      {sample_args(out) + " --goal nobody:1,2", "--goal: no robot named 'nobody'"},
+      {sample_args(out) + " --goal agent:1", "--goal: expected NAME:x,y"},
+  };
+  for (const auto& c : cases) {
+    const auto r = test::run(c.args);
+    EXPECT_EQ(r.exit_code, 2) << c.args << "\n" << r.err;
+    test::expect_one_error_line(r);
+    EXPECT_NE(r.err.find(c.says), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(out)) << c.args;
+  }
+}
+
+}  // namespace
