@@ -1,6 +1,7 @@
 #include "calibrate_command.hpp"
 
 #include "arguments.hpp"
+#include "video_arguments.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -34,20 +35,8 @@ namespace {
 
 struct Source {
   std::string images, video, image;
-  int camera = -1;  // -1: not given
+  CameraArgs camera;
 };
-
-// A V4L2 camera index N of /dev/videoN (-1 is how the code says "no camera": it must not be given).
-CLI::Validator camera_index() {
-  return CLI::Validator(
-      [](std::string& s) -> std::string {
-        char* end = nullptr;
-        const long v = std::strtol(s.c_str(), &end, 10);
-        if (!s.empty() && end == s.c_str() + s.size() && v >= 0 && v <= 1'000'000) return {};
-        return "must be a camera index 0, 1, ..., got '" + s + "'";
-      },
-      "INDEX");
-}
 
 bool is_image(const fs::path& p) {
   std::string e = p.extension().string();
@@ -61,14 +50,13 @@ cv::Mat read_image(const fs::path& p, const char* arg) {
   return img;
 }
 
-// One frame from a V4L2 camera (the first frames are dropped: auto exposure settles).
-cv::Mat grab(int camera) {
-  cv::VideoCapture cap(camera, cv::CAP_V4L2);
-  if (!cap.isOpened()) core::fail_argument("--camera", "cannot open /dev/video" + std::to_string(camera));
-  cv::Mat f;
-  for (int i = 0; i < 10; ++i) cap.read(f);
-  if (f.empty()) throw std::runtime_error("camera " + std::to_string(camera) + " gave no frame");
-  return f;
+// One frame from a live source (a device's first frames are dropped: auto exposure settles).
+cv::Mat grab(const CameraArgs& camera) {
+  const auto source = open_camera(camera);
+  io::Frame f;
+  cv::Mat last;
+  for (int i = 0; i < (source->spec().kind == io::SourceKind::Device ? 10 : 1) && source->read(f); ++i) last = f.image;
+  return last;
 }
 
 // ---- intrinsics ------------------------------------------------------------------------------
@@ -153,29 +141,26 @@ void run_intrinsics(const IntrinsicsOptions& o) {
       add(img, f.filename().string());
     }
   } else if (!o.src.video.empty()) {
-    cv::VideoCapture cap(o.src.video, cv::CAP_FFMPEG);
-    if (!cap.isOpened()) core::fail_argument("--video", "cannot decode '" + o.src.video + "'");
+    io::FrameSource video(io::parse_source(o.src.video, "--video"), {}, "--video");
     // The container's frame count is an estimate (0 when unknown: no progress line then).
-    const double count = cap.get(cv::CAP_PROP_FRAME_COUNT);
+    const std::uint64_t count = video.frame_count();
     std::optional<core::Progress> progress;
-    if (count >= 1.0)
-      progress.emplace("calibrate " + fs::path(o.src.video).filename().string(), static_cast<std::size_t>(count),
-                       "frames");
-    cv::Mat f;
-    for (int i = 0; cap.read(f); ++i) {
-      if (i % std::max(1, o.every) == 0) add(f, "frame " + std::to_string(i));
+    if (count > 0) progress.emplace("calibrate " + fs::path(o.src.video).filename().string(), count, "frames");
+    io::Frame f;
+    for (int i = 0; video.read(f); ++i) {
+      if (i % std::max(1, o.every) == 0) add(f.image, "frame " + std::to_string(i));
       if (progress) progress->update(static_cast<std::size_t>(i) + 1);
     }
   } else {
     // A live camera: the library's selector keeps a view when the board is still and has moved since
     // the last kept one.
-    cv::VideoCapture cap(o.src.camera, cv::CAP_V4L2);
-    if (!cap.isOpened()) core::fail_argument("--camera", "cannot open /dev/video" + std::to_string(o.src.camera));
+    const auto source = open_camera(o.src.camera);
     calibration::ViewSelectionParams selection;
     selection.views = o.views;
     calibration::ViewSelector selector(selection);
-    cv::Mat f;
-    for (int i = 0; !selector.done() && cap.read(f); ++i) {
+    io::Frame frame;
+    for (int i = 0; !selector.done() && source->read(frame); ++i) {
+      const cv::Mat& f = frame.image;
       calibration::BoardView v;
       const bool seen = calibration::detect_board(f, board, v);
       if (o.show) {
@@ -279,8 +264,8 @@ calibration::CalibrationFile read_calibration(const std::string& file) {
 // The floor image, which must be of the calibration's size. CLI11 allows at most one of --image,
 // --camera (check: exactly one); floor with --points needs neither, so "none" is checked here.
 cv::Mat floor_image(const Source& s, const calibration::Intrinsics& k, const std::string& calib) {
-  if (s.image.empty() && s.camera < 0) core::fail_input("give exactly one of --image, --camera");
-  cv::Mat img = s.camera >= 0 ? grab(s.camera) : read_image(s.image, "--image");
+  if (s.image.empty() && s.camera.source.empty()) core::fail_input("give exactly one of --image, --camera");
+  cv::Mat img = !s.camera.source.empty() ? grab(s.camera) : read_image(s.image, "--image");
   if (img.cols != k.width || img.rows != k.height)
     core::fail_input("the image is " + std::to_string(img.cols) + "x" + std::to_string(img.rows) + " but " + calib +
                      " is for " + std::to_string(k.width) + "x" + std::to_string(k.height));
@@ -396,8 +381,7 @@ void add_calibrate_command(CLI::App& app) {
   CLI::Option_group* in_src = in->add_option_group("source", "Where the views come from");
   in_src->add_option("--images", io->src.images, "Folder of images")->check(CLI::ExistingDirectory);
   in_src->add_option("--video", io->src.video, "Video file")->check(CLI::ExistingFile);
-  const char* live = "V4L2 camera index: views are captured when the board is still and new";
-  in_src->add_option("--camera", io->src.camera, live)->check(camera_index());
+  add_camera_options(in, in_src, io->src.camera, "Live source (views are captured when the board is still and new)");
   in_src->require_option(1);
   in->add_option("--board", io->board, boards)->required();
   in->add_option("--out", io->out, "Calibration file to write (OpenCV YAML)")->required();
@@ -413,7 +397,7 @@ void add_calibrate_command(CLI::App& app) {
   CLI::App* fl = cal->add_subcommand("floor", "The camera's pose over the floor from floor tags or point pairs");
   CLI::Option_group* fl_img = fl->add_option_group("image", "The floor image (needed with --floor-tags)");
   fl_img->add_option("--image", fo->src.image, "Image of the floor")->check(CLI::ExistingFile);
-  fl_img->add_option("--camera", fo->src.camera, "V4L2 camera index")->check(camera_index());
+  add_camera_options(fl, fl_img, fo->src.camera, "Live source");
   fl_img->require_option(0, 1);  // --points needs no image
   fl->add_option("--calib", fo->calib, "Calibration file with the intrinsics")->required()->check(CLI::ExistingFile);
   CLI::Option_group* fl_src = fl->add_option_group("correspondences", "Where the floor points come from");
@@ -430,7 +414,7 @@ void add_calibrate_command(CLI::App& app) {
   ck->add_option("--calib", co->calib, "Saved calibration file")->required()->check(CLI::ExistingFile);
   CLI::Option_group* ck_img = ck->add_option_group("image", "The floor image");
   ck_img->add_option("--image", co->src.image, "Image of the floor")->check(CLI::ExistingFile);
-  ck_img->add_option("--camera", co->src.camera, "V4L2 camera index")->check(camera_index());
+  add_camera_options(ck, ck_img, co->src.camera, "Live source");
   ck_img->require_option(1);
   ck->add_option("--floor-tags", co->floor_tags, "floor.yaml")->required()->check(CLI::ExistingFile);
   ck->add_option("--tolerance-mm", co->tolerance_mm, "Largest RMS floor error that still passes")

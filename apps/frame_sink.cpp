@@ -2,37 +2,14 @@
 
 #include <iomanip>
 #include <opencv2/imgcodecs.hpp>
-#include <regex>
 #include <sstream>
 #include <stdexcept>
 #include <unistd.h>
 
-#include "smbc/core/input_error.hpp"
 
 namespace smbc::apps {
 
 namespace fs = std::filesystem;
-
-cv::Size parse_size(const std::string& s, std::string& problem) {
-  std::smatch m;
-  if (!std::regex_match(s, m, std::regex(R"((\d{1,5})x(\d{1,5}))"))) {
-    problem = "expected WIDTHxHEIGHT, e.g. 1280x720, got '" + s + "'";
-    return {};
-  }
-  const int w = std::stoi(m[1]), h = std::stoi(m[2]);
-  if (w < 16 || h < 16 || w > 8192 || h > 8192) {
-    problem = "each side must be 16..8192 px";
-    return {};
-  }
-  return {w, h};
-}
-
-cv::Size parse_size(const std::string& s) {
-  std::string problem;
-  const cv::Size size = parse_size(s, problem);
-  if (!problem.empty()) core::fail_argument("--size", problem);
-  return size;
-}
 
 FrameSink::FrameSink(const fs::path& dir, const std::string& name, const std::string& format, double fps, cv::Size size)
     : format_(format) {

@@ -1,6 +1,6 @@
 // Output video for synth and run: frames go to a temporary file or folder beside the target and
 // are renamed into place at the end, so that an interrupted or failed run leaves no half-written
-// video behind. Also the --size argument both commands take.
+// video behind.
 #pragma once
 
 #include <filesystem>
@@ -9,11 +9,6 @@
 #include <string>
 
 namespace smbc::apps {
-
-// --size WIDTHxHEIGHT, each side 16..8192 px; on bad input, {} and the problem in `problem`.
-cv::Size parse_size(const std::string& s, std::string& problem);
-// The same, throwing core::InputError for --size.
-cv::Size parse_size(const std::string& s);
 
 class FrameSink {
  public:

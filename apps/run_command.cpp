@@ -34,6 +34,7 @@
 #include "arguments.hpp"
 #include "camera_loop.hpp"
 #include "frame_sink.hpp"
+#include "video_arguments.hpp"
 #include "interrupt.hpp"
 #include "smbc/calibration/camera_model.hpp"
 #include "smbc/core/atomic_file.hpp"
@@ -55,9 +56,9 @@ namespace fs = std::filesystem;
 namespace {
 
 struct RunOptions {
-  std::string video, camera, calib, config, out = "out/run", size, fourcc = "MJPG";
+  std::string video, calib, config, out = "out/run";
+  CameraArgs camera;
   std::vector<std::string> goals, sends;
-  double fps = 0.0;
   bool no_window = false, realtime = false;
   double stale_after = 0.25;  // s
   double watchdog = 0.5;      // s
@@ -166,16 +167,9 @@ void Run::load() {
   std::vector<io::SinkSpec> specs;
   for (const auto& uri : o_.sends) specs.push_back(io::parse_sink(uri));
 
-  io::CaptureParams cp;
-  if (!o_.size.empty()) {
-    const cv::Size s = parse_size(o_.size);
-    cp.width = s.width;
-    cp.height = s.height;
-  }
-  cp.fps = o_.fps;
-  cp.fourcc = o_.fourcc;
   const std::string arg = o_.video.empty() ? "--camera" : "--video";
-  source_ = std::make_unique<io::FrameSource>(io::parse_source(o_.video.empty() ? o_.camera : o_.video, arg), cp, arg);
+  source_ = o_.video.empty() ? open_camera(o_.camera)
+                             : std::make_unique<io::FrameSource>(io::parse_source(o_.video, arg), io::CaptureParams{}, arg);
   const auto& k = camera_->intrinsics();
   if (source_->frame_size() != cv::Size(k.width, k.height))
     core::fail_argument(arg, "frames are " + std::to_string(source_->frame_size().width) + "x" +
@@ -349,7 +343,7 @@ void Run::run() {
   sinks_->flush();
 
   nlohmann::ordered_json j;
-  j["source"] = o_.video.empty() ? o_.camera : o_.video;
+  j["source"] = o_.video.empty() ? o_.camera.source : o_.video;
   j["live"] = source_->live();
   j["calibration"] = o_.calib;
   j["config"] = o_.config;
@@ -394,8 +388,7 @@ void add_run_command(CLI::App& app) {
   CLI::App* run = app.add_subcommand("run", "Recorded video or a live camera through the vision pipeline to wheel commands");
   CLI::Option_group* src = run->add_option_group("source", "Where the frames come from");
   src->add_option("--video", o->video, "Video file (frames timed by its timestamps)")->check(CLI::ExistingFile);
-  src->add_option("--camera", o->camera,
-                  "Live source: a V4L2 index N or /dev/videoN, a GStreamer pipeline ending in appsink, or a URL");
+  add_camera_options(run, src, o->camera, "Live source");
   src->require_option(1);
   run->add_option("--calib", o->calib, "Calibration with the floor pose (smbc calibrate floor)")
       ->required()
@@ -413,14 +406,6 @@ void add_run_command(CLI::App& app) {
       ->check(number_in(0.0, 10.0));
   run->add_flag("--no-window", o->no_window, "Live: no window");
   run->add_flag("--realtime", o->realtime, "Video: pace the frames at their timestamps");
-  run->add_option("--size", o->size, "Camera: frame size WIDTHxHEIGHT")
-      ->check(parsed_by([](const std::string& s, std::string& problem) { parse_size(s, problem); }, "WIDTHxHEIGHT"));
-  run->add_option("--fps", o->fps, "Camera: frame rate to ask for")->check(positive_number());
-  run->add_option("--fourcc", o->fourcc, "Camera: pixel format (4 characters)")
-      ->check(CLI::Validator(
-          [](std::string& s) { return s.size() == 4 ? std::string() : "must be 4 characters, got '" + s + "'"; },
-          "FOURCC"))
-      ->capture_default_str();
   run->add_option("--stale-after", o->stale_after, "Live: zero a command whose frame is older than this (s)")
       ->check(positive_number())
       ->capture_default_str();

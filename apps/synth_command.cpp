@@ -15,6 +15,7 @@
 #include "arguments.hpp"
 #include "camera_loop.hpp"
 #include "frame_sink.hpp"
+#include "video_arguments.hpp"
 #include "smbc/calibration/tag_family.hpp"
 #include "smbc/calibration/tag_page.hpp"
 #include "smbc/core/atomic_file.hpp"

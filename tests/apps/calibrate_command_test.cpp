@@ -405,6 +405,34 @@ TEST_F(CalibrateIntrinsics, VideoOfTheViewsWithAProgressLineOnATerminal) {
   EXPECT_TRUE(fs::is_regular_file(out2));
 }
 
+// The live path: the left set played by a GStreamer pipeline at 10 fps (each view for three
+// frames, so that the board is still in it), read as --camera: views are kept when still and new.
+TEST_F(CalibrateIntrinsics, LiveSourceThroughAGStreamerPipeline) {
+  TempDir d;
+  int n = 0;
+  for (int i = 1; i <= 14; ++i) {
+    if (i == 10) continue;  // upstream has no left10
+    const fs::path view = kLeft / ((i < 10 ? "left0" : "left") + std::to_string(i) + ".jpg");
+    for (int repeat = 0; repeat < 3; ++repeat) {
+      char name[32];
+      std::snprintf(name, sizeof name, "view_%03d.jpg", n++);
+      fs::create_symlink(view, d.path() / name);
+    }
+  }
+  const std::string pipeline = "multifilesrc location=" + (d.path() / "view_%03d.jpg").string() +
+                               " index=0 stop-index=" + std::to_string(n - 1) +
+                               " caps=image/jpeg,framerate=10/1 ! jpegdec ! videoconvert ! video/x-raw,format=BGR ! "
+                               "appsink sync=true";
+  const fs::path out = d.path() / "live.yaml";
+  const RunResult r = run("calibrate intrinsics --camera " + quote(pipeline) +
+                          " --views 8 --board chessboard:9x6:1.0 --out " + quote(out));
+  ASSERT_EQ(r.exit_code, 0) << "stdout: " << r.out << "\nstderr: " << r.err;
+  EXPECT_NE(r.err.find("view 8/8 captured"), std::string::npos) << r.err;
+  EXPECT_NE(r.out.find("views: 8 with the board, 0 without"), std::string::npos) << r.out;
+  const cal::CalibrationFile f = cal::load_calibration_yaml(out);
+  EXPECT_NEAR(f.intrinsics.fx, 532.81, 10.0);  // 8 of the 13 views
+}
+
 TEST_F(CalibrateIntrinsics, RationalModelWritesEightCoefficients) {
   TempDir d;
   const fs::path out = d.path() / "rational.yaml";
