@@ -45,7 +45,7 @@ set(SMBC_TEST_LINKS_calibration smbc::calibration smbc::sim opencv_imgcodecs ope
 set(SMBC_TEST_LINKS_vision smbc::vision smbc::sim opencv_imgcodecs opencv_videoio)
 set(SMBC_TEST_LINKS_sim smbc::sim opencv_imgcodecs opencv_imgproc)
 set(SMBC_TEST_LINKS_io smbc::io mosquitto Threads::Threads)
-set(SMBC_TEST_LINKS_apps smbc::sim nlohmann_json::nlohmann_json opencv_imgcodecs opencv_imgproc opencv_videoio)
+set(SMBC_TEST_LINKS_apps smbc::sim smbc::io nlohmann_json::nlohmann_json opencv_imgcodecs opencv_imgproc opencv_videoio)
 foreach(module core control calibration vision sim io apps)
   file(GLOB SMBC_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*_test.cpp)
   if(NOT SMBC_TEST_SOURCES)

@@ -5,7 +5,11 @@
 #include <gtest/gtest.h>
 #include <netinet/in.h>
 #include <poll.h>
+#include <fcntl.h>
+#include <pty.h>
 #include <sys/socket.h>
+
+#include <thread>
 
 #include <cmath>
 #include <csignal>
@@ -13,9 +17,11 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/videoio.hpp>
 
+#include "mosquitto_broker.hpp"
 #include "smbc/control/controller.hpp"
 #include "smbc/control/plant.hpp"
 #include "smbc/core/angle.hpp"
+#include "smbc/io/receivers.hpp"
 #include "smbc/sim/range_sensor.hpp"
 #include "smbc/sim/scenario.hpp"
 #include "test_support.hpp"
@@ -209,36 +215,70 @@ struct UdpListener {
 };
 
 // The live path: a GStreamer pipeline plays the sample at its real rate (appsink sync), smbc run
-// sends UDP and CSV; SIGINT after about a second: exit 130, zero last on both sinks, outputs whole.
+// sends to UDP, CSV, a serial line (a pseudo-terminal, with the robot's link template) and MQTT (a
+// real broker); SIGINT after about a second: exit 130, zero last on every sink, outputs whole.
 TEST(RunLive, GStreamerSourceStopsOnSigintWithZeroOnEverySink) {
+  if (!test::mosquitto_available()) GTEST_SKIP() << test::kNoMosquitto;
   TempDir tmp;
   UdpListener udp;
+  test::MosquittoBroker broker;
+  io::MqttCommandReceiver mqtt("127.0.0.1", broker.port(), "table");
+  int master = -1, slave = -1;
+  ASSERT_EQ(::openpty(&master, &slave, nullptr, nullptr, nullptr), 0);
+  const std::string tty = ::ttyname(slave);
+  // The sample's robots.yaml with a serial line for its robot.
+  std::string config = test::read_text(kSample / "robots.yaml");
+  config += "    link: {template: 'L{v_L:.3f} R{v_R:.3f}\\n', units: m/s}\n";
+  const fs::path robots = tmp.write("robots.yaml", config);
   const std::string pipeline = "filesrc location=" + (kSample / "doors.mp4").string() +
                                " ! qtdemux ! avdec_h264 ! videoconvert ! video/x-raw,format=BGR ! appsink sync=true";
   const fs::path csv = tmp.path() / "commands.csv";
   Child c = spawn("run --camera " + quote(pipeline) + " --calib " + quote((kSample / "camera.yaml").string()) +
-                      " --config " + quote((kSample / "robots.yaml").string()) + " --out " +
-                      quote((tmp.path() / "out").string()) + " --no-window --send udp://127.0.0.1:" +
-                      std::to_string(udp.port) + " --send " + quote("csv:" + csv.string()),
+                      " --config " + quote(robots.string()) + " --out " + quote((tmp.path() / "out").string()) +
+                      " --no-window --send udp://127.0.0.1:" + std::to_string(udp.port) + " --send " +
+                      quote("csv:" + csv.string()) + " --send " + quote("serial://" + tty + "?baud=115200") +
+                      " --send mqtt://127.0.0.1:" + std::to_string(broker.port()) + "/table",
                   tmp.path() / "stdout.txt", tmp.path() / "stderr.txt");
   // About a second of frames at 30 fps, then SIGINT.
   const auto first = udp.receive(10000, 30);
   ASSERT_GE(first.size(), 30u) << test::read_text(tmp.path() / "stderr.txt");
   ::kill(c.pid, SIGINT);
   EXPECT_EQ(c.wait_exit(), 130) << test::read_text(tmp.path() / "stderr.txt");
+  // UDP.
   const auto rest = udp.receive(200);
   ASSERT_FALSE(rest.empty());
   EXPECT_EQ(rest.back()["status"], "stopped");
   EXPECT_EQ(rest.back()["v_R"].get<double>(), 0.0);
   EXPECT_EQ(rest.back()["wheel_L"].get<double>(), 0.0);
-  // Live frames came at the sample's rate, timed by the source's clock.
   std::size_t moving = 0;
   for (const auto& m : first) moving += m["v_R"].get<double>() != 0.0 ? 1 : 0;
   EXPECT_GT(moving, 0u) << "no command moved the robot";
+  // CSV.
   const test::Table cmds = test::read_table(csv);
   ASSERT_FALSE(cmds.rows.empty());
   EXPECT_EQ(cmds.cell(cmds.rows.size() - 1, "status"), "stopped");
   EXPECT_EQ(cmds.number(cmds.rows.size() - 1, "v_L"), 0.0);
+  // Serial: a line per frame, the last one zero.
+  std::string lines;
+  std::array<char, 4096> buf{};
+  ::fcntl(master, F_SETFL, O_NONBLOCK);
+  for (ssize_t n; (n = ::read(master, buf.data(), buf.size())) > 0;) lines.append(buf.data(), static_cast<std::size_t>(n));
+  ::close(master);
+  ::close(slave);
+  ASSERT_GE(lines.size(), 15u);
+  EXPECT_EQ(lines.substr(lines.size() - 15), "\nL0.000 R0.000\n") << lines.substr(lines.size() - 100);
+  // MQTT: the robot's topic, the last command zero.
+  std::vector<io::RobotCommand> got;
+  for (const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(2);
+       std::chrono::steady_clock::now() < deadline && (got.empty() || got.back().status != "stopped");) {
+    for (auto& m : mqtt.poll()) got.push_back(m);
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ASSERT_FALSE(got.empty());
+  EXPECT_EQ(got.back().robot, "agent");
+  EXPECT_EQ(got.back().status, "stopped");
+  EXPECT_EQ(got.back().v_L, 0.0);
+  // The outputs, whole.
   const auto summary = nlohmann::json::parse(test::read_text(tmp.path() / "out/summary.json"));
   EXPECT_TRUE(summary["interrupted"].get<bool>());
   EXPECT_TRUE(summary["live"].get<bool>());
