@@ -91,25 +91,25 @@ std::vector<vision::PipelineRobot> pipeline_robots(const std::vector<sim::RobotS
   return out;
 }
 
-CameraLoop::CameraLoop(const sim::Scenario& sc, const CameraLoopParams& params)
-    : sc_(sc),
-      params_(params),
-      camera_(sim::scenario_camera(sc)),
-      renderer_(camera_, sc.render),
-      pipeline_(camera_, pipeline_params(sc, params), pipeline_robots(sc.robots)),
-      states_(sc.robots.size()),
-      bearings_(core::ray_bearings(sc.sensor)),
-      in_force_(sc.robots.size()),
-      estimates_(sc.robots.size()) {
+Filming::Filming(const sim::Scenario& sc, double fps)
+    : sc_(sc), fps_(fps), camera_(sim::scenario_camera(sc)), renderer_(camera_, sc.render), states_(sc.robots.size()) {
   for (std::size_t i = 0; i < sc.robots.size(); ++i) {
     states_[i].radius = sc.robots[i].config.body_radius;
     states_[i].look = sc.robots[i].look;
   }
 }
 
+CameraLoop::CameraLoop(const sim::Scenario& sc, const CameraLoopParams& params)
+    : sc_(sc),
+      params_(params),
+      filming_(sc_, params.fps),
+      pipeline_(filming_.camera(), pipeline_params(sc, params), pipeline_robots(sc.robots)),
+      bearings_(core::ray_bearings(sc.sensor)),
+      in_force_(sc.robots.size()),
+      estimates_(sc.robots.size()) {}
+
 void CameraLoop::operator()(const sim::Simulation& sim, std::vector<sim::SourcedCommand>& out) {
-  const sim::FrameClock clock{params_.fps, sc_.dt, sc_.duration};
-  while (sim::frame_due(clock, sim::frame_time(frame_, clock.fps), sim.time())) process_frame(sim, frame_++);
+  filming_.frames_due(sim, [&](std::uint64_t, double tf, const cv::Mat& frame) { process_frame(sim, tf, frame); });
   while (!pending_.empty() && pending_.front().effective <= sim.time() + 1e-9) {
     in_force_ = std::move(pending_.front().commands);
     pending_.pop_front();
@@ -117,19 +117,17 @@ void CameraLoop::operator()(const sim::Simulation& sim, std::vector<sim::Sourced
   out = in_force_;
 }
 
-void CameraLoop::process_frame(const sim::Simulation& sim, std::uint64_t k) {
-  const double tf = sim::frame_time(k, params_.fps);
-  sim::carry_forward(sim, tf - sim.time(), states_);
-  const cv::Mat frame = renderer_.render(sc_.world, tf, states_, k);
+void CameraLoop::process_frame(const sim::Simulation& sim, double tf, const cv::Mat& frame) {
+  const std::vector<sim::RobotState>& states = filming_.states();
   const double t = tf - sc_.render.exposure / 2.0;  // mid-exposure
   const vision::FrameOutput& out = pipeline_.process(frame, t);
 
-  const std::size_t n = states_.size();
+  const std::size_t n = states.size();
   std::vector<control::Pose2> truth(n);
   std::vector<sim::Circle> bodies(n);
   for (std::size_t i = 0; i < n; ++i) {
     truth[i] = sim::carried_pose(sim.robots()[i], t - sim.time());
-    bodies[i] = {truth[i].position(), states_[i].radius};
+    bodies[i] = {truth[i].position(), states[i].radius};
   }
   Pending p{t + pipeline_.params().latency, std::vector<sim::SourcedCommand>(n)};
   // The scenario's rays without its noise and dropout: the exact sensor draws no random number.
@@ -143,7 +141,7 @@ void CameraLoop::process_frame(const sim::Simulation& sim, std::uint64_t k) {
     RobotEstimate& e = estimates_[i];
     e = {t, r.status, r.pose, NAN, NAN};
     if (sim.done(i)) continue;
-    if (sim::tag_visible_fraction(camera_, sc_.world, tf, states_, i) >= 1.0) {
+    if (sim::tag_visible_fraction(filming_.camera(), sc_.world, tf, states, i) >= 1.0) {
       ++visible_;
       if (r.observed) ++found_;
     }
@@ -161,7 +159,7 @@ void CameraLoop::process_frame(const sim::Simulation& sim, std::uint64_t k) {
       if (j != i) {
         others.push_back(bodies[j]);
         if (out.robots[j].status != vision::TrackStatus::Lost)
-          vision::add_disc(grid, out.robots[j].pose.position(), states_[j].radius);
+          vision::add_disc(grid, out.robots[j].pose.position(), states[j].radius);
       }
     const sim::WorldSnapshot world(sc_.world, t, others);
     const auto exact = sim::sense(world, truth[i], exact_sensor, unused_rng);
@@ -178,7 +176,7 @@ nlohmann::json CameraLoop::summary() const {
   nlohmann::json j;
   const double nan = std::nan("");
   auto or_null = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
-  j["frames"] = frame_;
+  j["frames"] = filming_.frames();
   j["fps"] = params_.fps;
   j["latency_s"] = pipeline_.params().latency;
   j["pose_rmse_m"] = or_null(estimated_ ? std::sqrt(sq_pos_ / estimated_) : nan);

@@ -18,6 +18,7 @@
 #include <optional>
 #include <vector>
 
+#include "smbc/sim/frame_clock.hpp"
 #include "smbc/sim/renderer.hpp"
 #include "smbc/sim/simulation.hpp"
 #include "smbc/vision/pipeline.hpp"
@@ -46,6 +47,36 @@ std::vector<vision::PipelineRobot> pipeline_robots(const std::vector<sim::RobotS
 // the floor.
 std::vector<vision::ColourClass> world_colour_classes(const sim::World& w);
 
+// The scenario's camera filming a simulation: frames at k / fps (sim/frame_clock.hpp), each drawn
+// after the tick before it from the plants carried forward to the frame's time (steps 1 of the
+// camera loop and of the stand-in table, serve_loop.hpp).
+class Filming {
+ public:
+  Filming(const sim::Scenario& sc, double fps);
+  // Renders every frame due after the simulation's last tick and calls on_frame(k, tf, image).
+  template <class F>
+  void frames_due(const sim::Simulation& sim, F&& on_frame) {
+    const sim::FrameClock clock{fps_, sc_.dt, sc_.duration};
+    for (; sim::frame_due(clock, sim::frame_time(next_, fps_), sim.time()); ++next_) {
+      const double tf = sim::frame_time(next_, fps_);
+      sim::carry_forward(sim, tf - sim.time(), states_);
+      on_frame(next_, tf, renderer_.render(sc_.world, tf, states_, next_));
+    }
+  }
+  const calibration::CameraModel& camera() const { return camera_; }
+  const std::vector<sim::RobotState>& states() const { return states_; }  // at the last frame
+  std::uint64_t frames() const { return next_; }
+  double fps() const { return fps_; }
+
+ private:
+  const sim::Scenario& sc_;
+  double fps_;
+  calibration::CameraModel camera_;
+  sim::Renderer renderer_;
+  std::vector<sim::RobotState> states_;
+  std::uint64_t next_ = 0;
+};
+
 // One robot's estimate when a tick's command was chosen, for log.csv.
 struct RobotEstimate {
   double t = 0.0;  // s, the frame's capture time
@@ -63,7 +94,7 @@ class CameraLoop {
   void operator()(const sim::Simulation& sim, std::vector<sim::SourcedCommand>& out);
 
   const std::vector<RobotEstimate>& estimates() const { return estimates_; }
-  const calibration::CameraModel& camera() const { return camera_; }
+  const calibration::CameraModel& camera() const { return filming_.camera(); }
   // pose_rmse_m, yaw_rmse_deg, detection_rate, range_error_p95_m, frames, and their counts.
   nlohmann::json summary() const;
 
@@ -72,19 +103,16 @@ class CameraLoop {
     double effective = 0.0;  // s
     std::vector<sim::SourcedCommand> commands;
   };
-  void process_frame(const sim::Simulation& sim, std::uint64_t k);
+  void process_frame(const sim::Simulation& sim, double tf, const cv::Mat& frame);
 
   sim::Scenario sc_;
   CameraLoopParams params_;
-  calibration::CameraModel camera_;
-  sim::Renderer renderer_;
+  Filming filming_;
   vision::Pipeline pipeline_;
-  std::vector<sim::RobotState> states_;
   std::vector<double> bearings_;
   std::deque<Pending> pending_;
   std::vector<sim::SourcedCommand> in_force_;
   std::vector<RobotEstimate> estimates_;
-  std::uint64_t frame_ = 0;
   // Step 4.
   double sq_pos_ = 0.0, sq_yaw_ = 0.0;
   std::size_t estimated_ = 0, visible_ = 0, found_ = 0;

@@ -131,7 +131,7 @@ class Run {
   vision::PipelineParams params_;
   std::vector<vision::PipelineRobot> robots_;
   std::unique_ptr<io::SinkSet> sinks_;
-  std::unique_ptr<io::FrameSource> source_;
+  std::shared_ptr<io::FrameSource> source_;  // shared with the capture thread (live)
   std::unique_ptr<vision::Pipeline> pipeline_;
   std::unique_ptr<vision::Overlay> overlay_;
   std::ostringstream log_;
@@ -276,7 +276,7 @@ void Run::window(const cv::Mat& shown) {
 // Steps 2-4, until the end of the input, q or a signal; returns which.
 std::string Run::loop(FrameSink& overlay) {
   std::optional<io::LiveFrames> live;
-  if (source_->live()) live.emplace(*source_);
+  if (source_->live()) live.emplace(source_);
   std::optional<core::Progress> progress;
   if (!live && source_->frame_count() > 0)
     progress.emplace("run " + fs::path(o_.video).filename().string(), source_->frame_count(), "frames");

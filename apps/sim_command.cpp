@@ -11,6 +11,7 @@
 
 #include "arguments.hpp"
 #include "camera_loop.hpp"
+#include "serve_loop.hpp"
 #include "smbc/core/angle.hpp"
 #include "smbc/core/atomic_file.hpp"
 #include "smbc/core/progress.hpp"
@@ -36,10 +37,12 @@ struct SimOptions {
   std::optional<std::int64_t> seed;
   bool camera = false;
   CameraLoopParams camera_params;
+  ServeParams serve;  // pipeline empty: not serving
 };
 
 sim::SimResult run_and_write(const sim::Scenario& sc, const std::filesystem::path& dir,
-                             const std::optional<CameraLoopParams>& camera = std::nullopt);
+                             const std::optional<CameraLoopParams>& camera = std::nullopt,
+                             const std::optional<ServeParams>& serve = std::nullopt);
 std::string run_line(const sim::Scenario& sc, const sim::SimResult& res, const std::filesystem::path& dir);
 
 // The options' counts and ranges are CLI11's (add_sim_command); what is left is to apply them.
@@ -56,8 +59,13 @@ void run_sim(const SimOptions& o) {
   }
   if (o.seed) sc.seed = static_cast<std::uint64_t>(*o.seed);
   sim::validate_scenario(sc);
+  std::optional<ServeParams> serve;
+  if (!o.serve.pipeline.empty()) {
+    serve = o.serve;
+    serve->fps = o.camera_params.fps;
+  }
   const sim::SimResult res =
-      run_and_write(sc, o.out, o.camera ? std::optional<CameraLoopParams>(o.camera_params) : std::nullopt);
+      run_and_write(sc, o.out, o.camera ? std::optional<CameraLoopParams>(o.camera_params) : std::nullopt, serve);
   std::cout << run_line(sc, res, o.out);
 }
 
@@ -81,13 +89,15 @@ std::vector<std::string> estimate_cells(const RobotEstimate& e) {
 // three complete or none of them. With `camera`, the robots are driven by the vision pipeline on
 // rendered frames (camera_loop.hpp).
 sim::SimResult run_and_write(const sim::Scenario& sc, const std::filesystem::path& dir,
-                             const std::optional<CameraLoopParams>& camera) {
+                             const std::optional<CameraLoopParams>& camera, const std::optional<ServeParams>& serve) {
+  // Bad input is refused before any output.
   std::unique_ptr<CameraLoop> loop;
-  if (camera) {
-    loop = std::make_unique<CameraLoop>(sc, *camera);  // bad input is refused before any output
-    if (const auto problem = sim::camera_coverage_problem(sc, loop->camera()))
+  std::unique_ptr<ServeLoop> table;
+  if (camera) loop = std::make_unique<CameraLoop>(sc, *camera);
+  if (serve) table = std::make_unique<ServeLoop>(sc, *serve);
+  if (loop || table)
+    if (const auto problem = sim::camera_coverage_problem(sc, loop ? loop->camera() : table->camera()))
       std::cerr << "smbc: warning: " << sc.source << ": " << *problem << "; a robot out of view is lost and stops\n";
-  }
   make_output_dir(dir);
   AtomicFile log(dir / "log.csv");
   std::ostream& csv = log.stream();
@@ -95,6 +105,7 @@ sim::SimResult run_and_write(const sim::Scenario& sc, const std::filesystem::pat
   std::vector<std::vector<sim::PathSample>> paths(sc.robots.size());
   sim::Simulation simulation(sc);
   if (loop) simulation.set_command_source([&](const sim::Simulation& s, auto& out) { (*loop)(s, out); });
+  if (table) simulation.set_command_source([&](const sim::Simulation& s, auto& out) { (*table)(s, out); });
   const sim::SimResult res = simulation.run([&](const sim::TickRecord& r) {
     if (loop)
       sim::write_tick_row(csv, r, estimate_cells(loop->estimates()[r.robot]));
@@ -114,6 +125,7 @@ sim::SimResult run_and_write(const sim::Scenario& sc, const std::filesystem::pat
   summary["all_reached"] = res.all_reached();
   summary["any_collision"] = res.any_collision();
   if (loop) summary["camera"] = loop->summary();
+  if (table) summary["serve"] = table->summary();
   summary["robots"] = nlohmann::json::array();
   for (std::size_t i = 0; i < res.robots.size(); ++i) {
     const auto& r = res.robots[i];
@@ -240,16 +252,26 @@ void add_sim_command(CLI::App& app) {
       ->check(CLI::Range(std::int64_t{0}, std::numeric_limits<std::int64_t>::max(), "NONNEGATIVE"));
   CLI::Option* camera = sub->add_flag(
       "--camera", opts->camera, "Camera in the loop: drive the robots from the vision pipeline on rendered frames");
-  sub->add_option("--fps", opts->camera_params.fps, "With --camera: frames per second")
-      ->capture_default_str()
-      ->check(number_in(0.0, 240.0, true))
-      ->needs(camera);
+  CLI::Option* serve = sub->add_option("--serve", opts->serve.pipeline,
+                                       "Stand-in table for smbc run: film in real time into this GStreamer "
+                                       "pipeline (from appsrc) and drive the robots from the commands on --listen");
+  sub->add_option("--listen", opts->serve.listen, "With --serve: udp://HOST:PORT or mqtt://HOST:PORT/TOPIC")
+      ->needs(serve);
+  serve->needs("--listen");
+  camera->excludes(serve);
+  CLI::Option* fps = sub->add_option("--fps", opts->camera_params.fps, "With --camera or --serve: frames per second")
+                         ->capture_default_str()
+                         ->check(number_in(0.0, 240.0, true));
   sub->add_option("--latency", opts->camera_params.latency,
                   "With --camera: seconds from a frame's capture to its command at the robot "
                   "(default: the scenario's vision.latency, else 0.03)")
       ->check(number_in(0.0, 1.0))
       ->needs(camera);
-  sub->callback([opts] { run_sim(*opts); });
+  sub->callback([opts, fps] {
+    if (fps->count() && !opts->camera && opts->serve.pipeline.empty())
+      core::fail_argument("--fps", "needs --camera or --serve");
+    run_sim(*opts);
+  });
 
   auto files = std::make_shared<std::vector<std::string>>();
   auto out = std::make_shared<std::string>("out/compare");

@@ -4,6 +4,8 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <condition_variable>
+#include <mutex>
 #include <cmath>
 #include <opencv2/core/utils/logger.hpp>
 #include <opencv2/videoio.hpp>
@@ -151,38 +153,67 @@ bool FrameSource::read(Frame& out) {
   return true;
 }
 
-LiveFrames::LiveFrames(FrameSource& source) : source_(source), thread_([this] { run(); }) {}
+struct LiveFrames::Slot {
+  std::shared_ptr<FrameSource> source;
+  std::mutex mutex;
+  std::condition_variable ready;
+  std::optional<Frame> frame;
+  std::uint64_t given = 0, taken = 0;
+  bool stop = false, ended = false;
+};
+
+LiveFrames::LiveFrames(std::shared_ptr<FrameSource> source, double stop_timeout_s)
+    : slot_(std::make_shared<Slot>()), stop_timeout_s_(stop_timeout_s) {
+  slot_->source = std::move(source);
+  thread_ = std::thread([slot = slot_] {
+    Frame f;
+    while (true) {
+      {
+        std::lock_guard lock(slot->mutex);
+        if (slot->stop) break;
+      }
+      if (!slot->source->read(f)) break;
+      {
+        std::lock_guard lock(slot->mutex);
+        ++slot->given;
+        slot->frame = std::move(f);
+        slot->frame->dropped = slot->given - slot->taken - 1;
+      }
+      slot->ready.notify_all();
+    }
+    std::lock_guard lock(slot->mutex);
+    slot->ended = true;
+    slot->ready.notify_all();
+  });
+}
 
 LiveFrames::~LiveFrames() { stop(); }
 
 void LiveFrames::stop() {
-  stop_ = true;
-  if (thread_.joinable()) thread_.join();
+  if (!thread_.joinable()) return;
+  std::unique_lock lock(slot_->mutex);
+  slot_->stop = true;
+  const bool ended = slot_->ready.wait_for(lock, std::chrono::duration<double>(stop_timeout_s_), [&] { return slot_->ended; });
+  lock.unlock();
+  if (ended)
+    thread_.join();
+  else
+    thread_.detach();  // blocked in a read: it holds the slot and the source until the process ends
 }
 
-void LiveFrames::run() {
-  Frame f;
-  while (!stop_) {
-    if (!source_.read(f)) break;
-    {
-      std::lock_guard lock(mutex_);
-      ++given_;
-      slot_ = std::move(f);
-      slot_->dropped = given_ - taken_ - 1;
-    }
-    ready_.notify_one();
-  }
-  ended_ = true;
-  ready_.notify_all();
+bool LiveFrames::ended() const {
+  std::lock_guard lock(slot_->mutex);
+  return slot_->ended;
 }
 
 bool LiveFrames::take(Frame& out, double timeout_s) {
-  std::unique_lock lock(mutex_);
-  ready_.wait_for(lock, std::chrono::duration<double>(timeout_s), [&] { return slot_.has_value() || ended_; });
-  if (!slot_) return false;
-  out = std::move(*slot_);
-  slot_.reset();
-  ++taken_;
+  std::unique_lock lock(slot_->mutex);
+  slot_->ready.wait_for(lock, std::chrono::duration<double>(timeout_s),
+                        [&] { return slot_->frame.has_value() || slot_->ended; });
+  if (!slot_->frame) return false;
+  out = std::move(*slot_->frame);
+  slot_->frame.reset();
+  ++slot_->taken;
   return true;
 }
 

@@ -286,6 +286,64 @@ TEST(RunLive, GStreamerSourceStopsOnSigintWithZeroOnEverySink) {
   test::expect_no_temp_files(tmp.path() / "out");
 }
 
+// A free UDP port on loopback (bound and released: good enough for a test).
+int free_udp_port() {
+  UdpListener probe;
+  return probe.port;
+}
+
+// The live path closed on one machine: `smbc sim --serve` plays a small table in real time,
+// streaming its camera as RTP/JPEG over UDP and driving its robot from the commands it gets on
+// UDP; `smbc run --camera` reads the stream as a live source and sends the commands. The robot
+// reaches its goal past an obstacle, without a collision. The latency is set to what the stream
+// adds before the frame reaches smbc run (render, JPEG, RTP, decode: about 50 ms here): with the
+// default 30 ms the heading loop overshoots and the robot circles.
+TEST(RunClosedLoop, SimServeAndRunAsTwoProcessesReachTheGoal) {
+  TempDir tmp;
+  const fs::path scenario = tmp.write("table.yaml", R"(name: table
+dt: 0.02
+duration: 15
+arena: {xmin: 0, ymin: 0, xmax: 1.6, ymax: 1.2}
+obstacles:
+  - {type: circle, x: 0.75, y: 0.78, radius: 0.1}
+camera: {height: 1.8, hfov_deg: 70, width: 1024, height_px: 576}
+robots:
+  - name: agent
+    start: {x: 0.3, y: 0.6, yaw_deg: 0}
+    goal: {x: 1.25, y: 0.6}
+)");
+  // The table's calibration and robots.yaml, as a user would make them for a real one.
+  const fs::path rec = tmp.path() / "rec";
+  ASSERT_EQ(test::run("synth " + quote(scenario.string()) + " --out " + quote(rec.string()) + " --duration 0.05").exit_code, 0);
+  const int video = free_udp_port(), commands = free_udp_port();
+  const std::string serve = "appsrc ! videoconvert ! video/x-raw,format=I420 ! jpegenc ! rtpjpegpay ! udpsink "
+                            "host=127.0.0.1 sync=false port=" + std::to_string(video);
+  const std::string camera = "udpsrc port=" + std::to_string(video) +
+                             " buffer-size=4000000 caps=\"application/x-rtp,media=video,encoding-name=JPEG,payload=26,"
+                             "clock-rate=90000\" ! rtpjpegdepay ! jpegdec ! videoconvert ! video/x-raw,format=BGR ! "
+                             "appsink sync=false drop=true max-buffers=1";
+  const std::string link = "udp://127.0.0.1:" + std::to_string(commands);
+  Child table = spawn("sim " + quote(scenario.string()) + " --out " + quote((tmp.path() / "sim").string()) +
+                          " --serve " + quote(serve) + " --listen " + link,
+                      tmp.path() / "sim.out", tmp.path() / "sim.err");
+  Child run = spawn("run --camera " + quote(camera) + " --latency 0.08 --calib " + quote((rec / "camera.yaml").string()) +
+                        " --config " + quote((rec / "robots.yaml").string()) + " --out " +
+                        quote((tmp.path() / "run").string()) + " --no-window --send " + link,
+                    tmp.path() / "run.out", tmp.path() / "run.err");
+  EXPECT_EQ(table.wait_exit(), 0) << test::read_text(tmp.path() / "sim.err");
+  ::kill(run.pid, SIGINT);
+  EXPECT_EQ(run.wait_exit(), 130) << test::read_text(tmp.path() / "run.err");
+  const auto sim = nlohmann::json::parse(test::read_text(tmp.path() / "sim/summary.json"));
+  EXPECT_TRUE(sim["all_reached"].get<bool>()) << sim.dump(2);
+  EXPECT_FALSE(sim["any_collision"].get<bool>());
+  EXPECT_LT(sim["end_time_s"].get<double>(), 12.0);
+  EXPECT_GT(sim["serve"]["commands_received"].get<int>(), 30);
+  const auto summary = nlohmann::json::parse(test::read_text(tmp.path() / "run/summary.json"));
+  EXPECT_GT(summary["robots"][0]["detection_rate"].get<double>(), 0.9);
+  std::cerr << "reached in " << sim["end_time_s"] << " s; run: " << summary["frames"] << " frames, "
+            << summary["dropped_frames"] << " dropped, latency p50 " << summary["latency_ms"]["p50"] << " ms\n";
+}
+
 // Bad input: one line, exit 2, and no output folder.
 TEST(RunErrors, BadInputGivesOneLineAndExit2) {
   TempDir tmp;

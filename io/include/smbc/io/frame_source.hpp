@@ -11,11 +11,8 @@
 // lags by at most one frame, never a growing queue.
 #pragma once
 
-#include <atomic>
-#include <condition_variable>
 #include <cstdint>
 #include <memory>
-#include <mutex>
 #include <opencv2/core.hpp>
 #include <optional>
 #include <string>
@@ -82,29 +79,27 @@ class FrameSource {
   cv::Size size_;
 };
 
-// The capture thread and its one-frame slot, over a live FrameSource.
+// The capture thread and its one-frame slot, over a live FrameSource. The thread shares the
+// source: a source that blocks in a read (a stream that stopped sending) cannot be interrupted, so
+// stop() waits for it at most `stop_timeout_s` and then leaves the thread, and the source, to the
+// end of the process instead of hanging the caller's shutdown.
 class LiveFrames {
  public:
-  explicit LiveFrames(FrameSource& source);
-  ~LiveFrames();  // stops and joins the thread
+  explicit LiveFrames(std::shared_ptr<FrameSource> source, double stop_timeout_s = 1.0);
+  ~LiveFrames();  // stop()
   LiveFrames(const LiveFrames&) = delete;
   LiveFrames& operator=(const LiveFrames&) = delete;
 
   // Waits up to timeout_s for a frame newer than the last one taken. false on timeout (the caller's
   // watchdog) or once the source has ended (ended() then says so).
   bool take(Frame& out, double timeout_s);
-  bool ended() const { return ended_; }
+  bool ended() const;
   void stop();
 
  private:
-  void run();
-
-  FrameSource& source_;
-  std::mutex mutex_;
-  std::condition_variable ready_;
-  std::optional<Frame> slot_;
-  std::uint64_t given_ = 0, taken_ = 0;
-  std::atomic<bool> stop_{false}, ended_{false};
+  struct Slot;  // shared with the thread, which may outlive this object (see above)
+  std::shared_ptr<Slot> slot_;
+  double stop_timeout_s_;
   std::thread thread_;
 };
 
