@@ -57,7 +57,8 @@ foreach(module core control calibration vision sim io apps)
   target_compile_definitions(smbc_${module}_tests PRIVATE
     SMBC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     SMBC_BINARY_DIR="${PROJECT_BINARY_DIR}"
-    SMBC_EXE="$<TARGET_FILE:smbc>")
+    SMBC_EXE="$<TARGET_FILE:smbc>"
+    SMBC_SANITIZED=$<BOOL:${SMBC_SANITIZE}>)
   smbc_add_test_suites(smbc_${module}_tests ${module} ${SMBC_TEST_SOURCES})
 endforeach()
 add_dependencies(smbc_apps_tests smbc)

@@ -299,6 +299,9 @@ int free_udp_port() {
 // adds before the frame reaches smbc run (render, JPEG, RTP, decode: about 50 ms here): with the
 // default 30 ms the heading loop overshoots and the robot circles.
 TEST(RunClosedLoop, SimServeAndRunAsTwoProcessesReachTheGoal) {
+  // A real-time loop: under the sanitizers the pipeline runs several times slower than the
+  // table, and the robot drives on commands too old for its speed.
+  if (SMBC_SANITIZED) GTEST_SKIP() << "real-time closed loop: not run under the sanitizers";
   TempDir tmp;
   const fs::path scenario = tmp.write("table.yaml", R"(name: table
 dt: 0.02
@@ -331,6 +334,8 @@ robots:
                         quote((tmp.path() / "run").string()) + " --no-window --send " + link,
                     tmp.path() / "run.out", tmp.path() / "run.err");
   EXPECT_EQ(table.wait_exit(), 0) << test::read_text(tmp.path() / "sim.err");
+  // The stream has stopped: the watchdog zeroes the robot before the SIGINT.
+  std::this_thread::sleep_for(std::chrono::milliseconds(800));
   ::kill(run.pid, SIGINT);
   EXPECT_EQ(run.wait_exit(), 130) << test::read_text(tmp.path() / "run.err");
   const auto sim = nlohmann::json::parse(test::read_text(tmp.path() / "sim/summary.json"));
@@ -340,6 +345,7 @@ robots:
   EXPECT_GT(sim["serve"]["commands_received"].get<int>(), 30);
   const auto summary = nlohmann::json::parse(test::read_text(tmp.path() / "run/summary.json"));
   EXPECT_GT(summary["robots"][0]["detection_rate"].get<double>(), 0.9);
+  EXPECT_GE(summary["watchdog_stops"].get<int>(), 1);
   std::cerr << "reached in " << sim["end_time_s"] << " s; run: " << summary["frames"] << " frames, "
             << summary["dropped_frames"] << " dropped, latency p50 " << summary["latency_ms"]["p50"] << " ms\n";
 }
