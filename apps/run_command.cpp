@@ -59,7 +59,7 @@ struct RunOptions {
   std::string video, calib, config, out = "out/run";
   CameraArgs camera;
   std::vector<std::string> goals, sends;
-  bool no_window = false, realtime = false;
+  bool no_window = false, realtime = false, no_overlay = false;
   double stale_after = 0.25;  // s
   double watchdog = 0.5;      // s
   std::optional<double> latency;  // s; unset: robots.yaml's vision.latency live, 0 on video
@@ -119,7 +119,7 @@ class Run {
  private:
   void load();
   std::vector<io::RobotCommand> commands(const vision::FrameOutput& out, const io::Frame& frame);
-  std::string loop(FrameSink& overlay);
+  std::string loop(FrameSink* overlay);
   std::vector<io::RobotCommand> zeros(double t, const std::string& status) const;
   void log_frame(const io::Frame& frame, const vision::FrameOutput& out, const std::vector<io::RobotCommand>& cmds,
                  double latency_ms);
@@ -149,12 +149,12 @@ void Run::load() {
   for (const auto& g : o_.goals) apply_goal(g, config_.robots);
   const sim::Arena arena = config_.arena ? *config_.arena : camera_footprint(*camera_);
   params_ = pipeline_params(config_.robots, config_.sensor, config_.controller, arena);
-  // A recording's robots never got our commands: the trackers predict with their own motion.
-  params_.robots_follow_commands = o_.video.empty();
   if (config_.vision) vision::read_pipeline_params(config_.vision, "vision", o_.config, params_);
-  // A recording's robots never got these commands, so nothing leaves late: each command is for
-  // the pose at its frame's time. (Predicted ahead, the motion controller sees the robot run ahead
-  // of its reference, frame after frame, and saturates backwards: the robot never answers.)
+  // A recording's robots never got these commands: the trackers predict with the robots' own
+  // motion, and nothing leaves late, so each command is for the pose at its frame's time.
+  // (Predicted ahead, the motion controller would see the robot run ahead of its reference, frame
+  // after frame, and saturate backwards: the robot never answers.)
+  params_.robots_follow_commands = o_.video.empty();
   if (o_.latency) params_.latency = *o_.latency;
   else if (!o_.video.empty()) params_.latency = 0.0;
   robots_ = pipeline_robots(config_.robots);
@@ -274,7 +274,7 @@ void Run::window(const cv::Mat& shown) {
 }
 
 // Steps 2-4, until the end of the input, q or a signal; returns which.
-std::string Run::loop(FrameSink& overlay) {
+std::string Run::loop(FrameSink* overlay) {
   std::optional<io::LiveFrames> live;
   if (source_->live()) live.emplace(source_);
   std::optional<core::Progress> progress;
@@ -308,10 +308,12 @@ std::string Run::loop(FrameSink& overlay) {
     latencies_ms_.push_back(latency_ms);
     dropped_ = frame.dropped;
     log_frame(frame, out, cmds, latency_ms);
-    cv::Mat shown = frame.image.clone();
-    overlay_->draw(shown, out, selected_);
-    overlay.write(shown, frames_);
-    window(shown);
+    if (overlay || show_) {
+      cv::Mat shown = frame.image.clone();
+      overlay_->draw(shown, out, selected_);
+      if (overlay) overlay->write(shown, frames_);
+      window(shown);
+    }
     ++frames_;
     last_t_ = frame.t;
     if (progress) progress->update(std::min<std::uint64_t>(frames_, source_->frame_count()));
@@ -324,7 +326,9 @@ void Run::run() {
   core::make_output_dir(dir);
   core::AtomicFile log(dir / "log.csv"), summary(dir / "summary.json");
   const auto& k = camera_->intrinsics();
-  FrameSink overlay(dir, "overlay", "mp4", source_->fps() > 0.0 ? source_->fps() : 30.0, cv::Size(k.width, k.height));
+  std::optional<FrameSink> overlay;
+  if (!o_.no_overlay)
+    overlay.emplace(dir, "overlay", "mp4", source_->fps() > 0.0 ? source_->fps() : 30.0, cv::Size(k.width, k.height));
   show_ = source_->live() && !o_.no_window && std::getenv("DISPLAY") != nullptr;
   log_ << kLogHeader;
   const double started = io::steady_seconds();
@@ -333,7 +337,7 @@ void Run::run() {
   std::signal(SIGPIPE, SIG_IGN);
   std::string end;
   try {
-    end = loop(overlay);
+    end = loop(overlay ? &*overlay : nullptr);
   } catch (...) {
     sinks_->send(zeros(last_t_, "stopped"));  // step 5 even for a frame that could not be used
     sinks_->flush();
@@ -375,9 +379,9 @@ void Run::run() {
   log.stream() << log_.str();
   summary.stream() << j.dump(2) << "\n";
   core::AtomicFile::commit_all({&log, &summary});
-  overlay.commit();
+  if (overlay) overlay->commit();
   std::cerr << "smbc run: " << frames_ << " frames (" << dropped_ << " dropped), " << end << "; wrote "
-            << (dir / "log.csv").string() << ", summary.json, overlay.mp4\n";
+            << (dir / "log.csv").string() << ", summary.json" << (overlay ? ", overlay.mp4" : "") << "\n";
   if (end == "interrupted") throw Interrupted(InterruptGuard::signal());
 }
 
@@ -405,6 +409,7 @@ void add_run_command(CLI::App& app) {
                   "Frame capture to command at the robot (s); default: vision.latency live, 0 on a video")
       ->check(number_in(0.0, 10.0));
   run->add_flag("--no-window", o->no_window, "Live: no window");
+  run->add_flag("--no-overlay", o->no_overlay, "No overlay.mp4 (drawing and encoding it costs frames on a slow machine)");
   run->add_flag("--realtime", o->realtime, "Video: pace the frames at their timestamps");
   run->add_option("--stale-after", o->stale_after, "Live: zero a command whose frame is older than this (s)")
       ->check(positive_number())

@@ -22,13 +22,14 @@
 // 2. overload: a GStreamer source `videotestsrc is-live=true ! ... 1280x720 ... ! appsink` through
 //    io::parse_source, io::FrameSource and io::LiveFrames (the capture thread and one-frame slot
 //    of `smbc run`). First the pipeline's rate on that source's frames is measured alone (frames
-//    per second of process + commands + send over 300 frames); the source is then reopened at
-//    F = ceil(2 x that rate) frames/s and run for --seconds. The test pattern has no tags: every
+//    per second of process + commands + send over 600 frames, after 30); the source is then
+//    reopened at F = ceil(2 x that rate) frames/s and run for --seconds. The test pattern has no tags: every
 //    robot stays lost (zero commands), and the pipeline still runs the lost robots' whole-frame
 //    search every roi.lost_search_every frames, obstacle segmentation and the grid every frame.
 //    Latency = source.now() - frame.t once the commands are sent (frame.t: when the capture
 //    thread got the frame from OpenCV), dropped frames (Frame::dropped), resident memory
-//    (/proc/self/statm) at the start and every 10 s.
+//    (/proc/self/statm) and the load average at the start and every 10 s; the time from taking a
+//    frame to sending its commands is split into frames searched whole and the others.
 #include <unistd.h>
 
 #include <algorithm>
@@ -175,6 +176,7 @@ std::string fmt(double v, int digits = 2) {
 // ---- part 1 ----
 
 struct Config {
+  Config(int w_, int h_, int robots_) : w(w_), h(h_), robots(robots_), s(setup(w_, h_, robots_)) {}
   int w, h, robots;
   Setup s;
   std::vector<cv::Mat> frames;  // one lap
@@ -194,7 +196,7 @@ void latency(int rounds) {
   const calibration::TagDetector dec2(dp);
   std::vector<Config> configs;
   for (auto [w, h] : {std::pair{1280, 720}, std::pair{1920, 1080}})
-    for (int n : {1, 4}) configs.push_back({w, h, n, setup(w, h, n), {}, {}, {}, 0, {}, {}, {}, {}, {}, {}, 0, 0, 0, 0, 0});
+    for (int n : {1, 4}) configs.emplace_back(w, h, n);
   for (auto& c : configs) {
     const sim::Renderer renderer(c.s.camera, c.s.scenario.render);
     for (int k = 0; k < kLap; ++k)
@@ -276,6 +278,14 @@ double resident_mb() {
   return static_cast<double>(resident) * static_cast<double>(::sysconf(_SC_PAGESIZE)) / (1024.0 * 1024.0);
 }
 
+// The 1-minute load average: how busy the shared machine was.
+std::string load() {
+  std::ifstream in("/proc/loadavg");
+  std::string one;
+  in >> one;
+  return one;
+}
+
 std::string test_source(int fps) {
   return "videotestsrc is-live=true ! video/x-raw,width=1280,height=720,framerate=" + std::to_string(fps) +
          "/1 ! videoconvert ! video/x-raw,format=BGR ! appsink";
@@ -286,6 +296,7 @@ void overload(double seconds, int robots) {
   const io::CaptureParams cp;
   // The pipeline's rate alone, on the source's own frames.
   double rate = 0.0;
+  std::vector<double> alone_whole, alone_windows;  // ms, frames searched whole or not
   {
     io::FrameSource source(io::parse_source(test_source(30), "--camera"), cp, "--camera");
     std::vector<cv::Mat> frames;
@@ -293,11 +304,14 @@ void overload(double seconds, int robots) {
     while (frames.size() < 10 && source.read(f)) frames.push_back(f.image.clone());
     vision::Pipeline pipeline(s.camera, params_for(true, kDt), s.robots);
     Link link;
-    constexpr int kFrames = 300;
-    const auto t0 = Clock::now();
-    for (int k = 0; k < kFrames; ++k) {
+    constexpr int kWarm = 30, kFrames = 600;
+    Clock::time_point t0;
+    for (int k = 0; k < kWarm + kFrames; ++k) {
+      if (k == kWarm) t0 = Clock::now();
+      const auto t1 = Clock::now();
       const auto& out = pipeline.process(frames[k % frames.size()], k * kDt);
       link.send(commands(out, s.robots, k * kDt, false));
+      if (k >= kWarm) (out.whole_frame ? alone_whole : alone_windows).push_back(ms_since(t1));
       link.drain();
     }
     rate = kFrames / (ms_since(t0) / 1000.0);
@@ -306,25 +320,29 @@ void overload(double seconds, int robots) {
   const double period_ms = 1000.0 / fps, pipeline_ms = 1000.0 / rate;
   std::cout << "## overload: " << robots << " robots, 1280x720, " << seconds << " s\n\n"
             << "pipeline alone: " << fmt(rate, 1) << " frames/s (" << fmt(pipeline_ms) << " ms a frame); offered at "
-            << fps << " frames/s (period " << fmt(period_ms) << " ms)\nsource: " << test_source(fps) << "\n\n";
+            << fps << " frames/s (period " << fmt(period_ms) << " ms); medians " << fmt(pct(alone_windows, 0.5))
+            << " ms (" << alone_windows.size() << " frames not searched whole), " << fmt(pct(alone_whole, 0.5)) << " ms ("
+            << alone_whole.size() << " searched whole)\nsource: " << test_source(fps) << "\n\n";
 
-  io::FrameSource source(io::parse_source(test_source(fps), "--camera"), cp, "--camera");
+  const auto shared_source = std::make_shared<io::FrameSource>(io::parse_source(test_source(fps), "--camera"), cp, "--camera");
+  io::FrameSource& source = *shared_source;
   vision::Pipeline pipeline(s.camera, params_for(true, 1.0 / fps), s.robots);
   Link link;
-  std::vector<double> all, window;
+  // ms: latency; in the slot when taken; taken to sent, in all and for frames searched whole or not
+  std::vector<double> all, window, ages, work, work_whole, work_windows;
   std::uint64_t dropped = 0, index = 0, watchdog = 0;
   const double rss_start = resident_mb();
-  std::cout << "| at | frames processed | p50 | p99 | max | dropped so far | offered so far | resident |\n"
-               "|---|---|---|---|---|---|---|---|\n"
-            << "| start | | | | | | | " << fmt(rss_start, 1) << " MB |\n";
-  io::LiveFrames live(source);
+  std::cout << "| at | frames processed | p50 | p99 | max | dropped so far | offered so far | resident | load |\n"
+               "|---|---|---|---|---|---|---|---|---|\n"
+            << "| start | | | | | | | " << fmt(rss_start, 1) << " MB | " << load() << " |\n";
+  io::LiveFrames live(shared_source);
   const double start = source.now();
   double next_report = start + 10.0;
   io::Frame frame;
   auto report = [&](const std::string& at) {
     std::cout << "| " << at << " | " << window.size() << " | " << fmt(pct(window, 0.5)) << " | "
               << fmt(pct(window, 0.99)) << " | " << fmt(pct(window, 1.0)) << " | " << dropped << " | " << index + 1
-              << " | " << fmt(resident_mb(), 1) << " MB |" << std::endl;
+              << " | " << fmt(resident_mb(), 1) << " MB | " << load() << " |" << std::endl;
     window.clear();
   };
   while (source.now() - start < seconds) {
@@ -333,10 +351,15 @@ void overload(double seconds, int robots) {
       ++watchdog;
       continue;
     }
+    const double taken = source.now();
     const vision::FrameOutput& out = pipeline.process(frame.image, frame.t);
     link.send(commands(out, s.robots, frame.t, source.now() - frame.t > 0.25));
-    const double latency_ms = 1000.0 * (source.now() - frame.t);
+    const double sent = source.now();
+    const double latency_ms = 1000.0 * (sent - frame.t);
     link.drain();
+    ages.push_back(1000.0 * (taken - frame.t));
+    work.push_back(1000.0 * (sent - taken));
+    (out.whole_frame ? work_whole : work_windows).push_back(1000.0 * (sent - taken));
     all.push_back(latency_ms);
     window.push_back(latency_ms);
     dropped = frame.dropped;
@@ -361,6 +384,12 @@ void overload(double seconds, int robots) {
             << " offered frame periods (" << fmt(period_ms) << " ms); " << fmt(p50 / pipeline_ms) << ", "
             << fmt(p99 / pipeline_ms) << ", " << fmt(mx / pipeline_ms) << " of the pipeline's own period ("
             << fmt(pipeline_ms) << " ms)\n"
+            << "of which the frame's age when taken p50 " << fmt(pct(ages, 0.5)) << ", p99 " << fmt(pct(ages, 0.99))
+            << ", max " << fmt(pct(ages, 1.0)) << " ms; taken to sent p50 " << fmt(pct(work, 0.5)) << ", p90 "
+            << fmt(pct(work, 0.9)) << ", p99 " << fmt(pct(work, 0.99)) << ", max " << fmt(pct(work, 1.0))
+            << " ms (medians " << fmt(pct(work_windows, 0.5)) << " ms for " << work_windows.size()
+            << " frames not searched whole, " << fmt(pct(work_whole, 0.5)) << " ms for " << work_whole.size()
+            << " searched whole)\n"
             << "p99 within two offered frame periods: " << (p99 <= 2.0 * period_ms ? "yes" : "NO") << "\n"
             << "resident memory " << fmt(rss_start, 1) << " MB at the start, " << fmt(rss_end, 1) << " MB at the end\n\n";
 }

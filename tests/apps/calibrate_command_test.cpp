@@ -405,7 +405,7 @@ TEST_F(CalibrateIntrinsics, VideoOfTheViewsWithAProgressLineOnATerminal) {
   EXPECT_TRUE(fs::is_regular_file(out2));
 }
 
-// The live path: the left set played by a GStreamer pipeline at 10 fps (each view for three
+// The live path: the left set played by a GStreamer pipeline at 30 fps (each view for three
 // frames, so that the board is still in it), read as --camera: views are kept when still and new.
 TEST_F(CalibrateIntrinsics, LiveSourceThroughAGStreamerPipeline) {
   TempDir d;
@@ -421,7 +421,7 @@ TEST_F(CalibrateIntrinsics, LiveSourceThroughAGStreamerPipeline) {
   }
   const std::string pipeline = "multifilesrc location=" + (d.path() / "view_%03d.jpg").string() +
                                " index=0 stop-index=" + std::to_string(n - 1) +
-                               " caps=image/jpeg,framerate=10/1 ! jpegdec ! videoconvert ! video/x-raw,format=BGR ! "
+                               " caps=image/jpeg,framerate=30/1 ! jpegdec ! videoconvert ! video/x-raw,format=BGR ! "
                                "appsink sync=true";
   const fs::path out = d.path() / "live.yaml";
   const RunResult r = run("calibrate intrinsics --camera " + quote(pipeline) +

@@ -85,7 +85,7 @@ class FrameSource {
 // end of the process instead of hanging the caller's shutdown.
 class LiveFrames {
  public:
-  explicit LiveFrames(std::shared_ptr<FrameSource> source, double stop_timeout_s = 1.0);
+  explicit LiveFrames(std::shared_ptr<FrameSource> source, double stop_timeout_s = 0.25);
   ~LiveFrames();  // stop()
   LiveFrames(const LiveFrames&) = delete;
   LiveFrames& operator=(const LiveFrames&) = delete;
