@@ -66,7 +66,6 @@ class Filming {
   const calibration::CameraModel& camera() const { return camera_; }
   const std::vector<sim::RobotState>& states() const { return states_; }  // at the last frame
   std::uint64_t frames() const { return next_; }
-  double fps() const { return fps_; }
 
  private:
   const sim::Scenario& sc_;
