@@ -48,6 +48,7 @@
 #include "smbc/io/frame_source.hpp"
 #include "smbc/io/receivers.hpp"
 #include "smbc/io/sinks.hpp"
+#include "bench_scene.hpp"
 #include "smbc/sim/renderer.hpp"
 #include "smbc/sim/scenario.hpp"
 #include "smbc/vision/pipeline.hpp"
@@ -72,20 +73,8 @@ struct Setup {
 };
 
 Setup setup(int w, int h, int robots) {
-  sim::Scenario s;
-  s.world.arena = {0.0, 0.0, 5.0, 5.0, true};
-  s.world.obstacles = {sim::Circle{{2.5, 2.5}, 0.3}, sim::Box{{1.2, 3.8}, {0.6, 0.2}, 0.4},
-                       sim::Box{{3.9, 1.1}, {0.2, 0.7}, -0.3}};
-  s.render.noise_std = 2.0;
-  std::vector<Eigen::Vector2d> spots;
-  for (int row = 0; row < 7; ++row)
-    for (int col = 0; col < 7; ++col) {
-      const Eigen::Vector2d p(0.5 + 0.7 * col, 0.5 + 0.7 * row);
-      if ((p - Eigen::Vector2d(2.5, 2.5)).norm() > 0.65 && (p - Eigen::Vector2d(1.2, 3.8)).norm() > 0.65 &&
-          (p - Eigen::Vector2d(3.9, 1.1)).norm() > 0.65)
-        spots.push_back(p);
-    }
-  if (robots > static_cast<int>(spots.size())) throw std::invalid_argument("too many robots for the arena");
+  sim::Scenario s = bench::scene_scenario();
+  const std::vector<Eigen::Vector2d> spots = bench::robot_spots(robots);
   std::vector<vision::PipelineRobot> config;
   for (int i = 0; i < robots; ++i) {
     sim::RobotSpec spec;
