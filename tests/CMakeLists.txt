@@ -8,7 +8,9 @@
 # COST is its file's length, so that a fresh build, with no timings yet, starts the long files
 # (the end-to-end runs of the apps) first. The suites are read from the sources at configure
 # time; MODULE.every_test_in_a_suite fails if a test of the binary is in no file's filter (it runs
-# the binary with all those filtered out: 0 tests).
+# the binary with all those filtered out: 0 tests). A file named *_slow_test.cpp is also labelled
+# `slow`: the test presets leave it out of the suite that must stay under a minute, and
+# scripts/test runs it on its own afterwards (preset release-slow).
 function(smbc_add_test_suites target module)
   set(all)
   foreach(src IN LISTS ARGN)
@@ -31,7 +33,11 @@ function(smbc_add_test_suites target module)
     file(STRINGS ${src} source_lines)
     list(LENGTH source_lines cost)
     add_test(NAME ${module}.${stem} COMMAND ${target} --gtest_filter=${joined})
-    set_tests_properties(${module}.${stem} PROPERTIES LABELS ${module} COST ${cost})
+    set(labels ${module})
+    if(stem MATCHES "_slow$")
+      list(APPEND labels slow)
+    endif()
+    set_tests_properties(${module}.${stem} PROPERTIES LABELS "${labels}" COST ${cost})
   endforeach()
   list(JOIN all ":" all)
   add_test(NAME ${module}.every_test_in_a_suite COMMAND ${target} --gtest_filter=-${all})
@@ -44,7 +50,7 @@ set(SMBC_TEST_LINKS_control smbc::control)
 set(SMBC_TEST_LINKS_calibration smbc::calibration smbc::sim opencv_imgcodecs opencv_imgproc opencv_calib3d opencv_videoio)
 set(SMBC_TEST_LINKS_vision smbc::vision smbc::sim opencv_imgcodecs opencv_videoio)
 set(SMBC_TEST_LINKS_sim smbc::sim opencv_imgcodecs opencv_imgproc)
-set(SMBC_TEST_LINKS_io smbc::io mosquitto Threads::Threads)
+set(SMBC_TEST_LINKS_io smbc::io mosquitto nlohmann_json::nlohmann_json Threads::Threads)
 set(SMBC_TEST_LINKS_apps smbc::sim smbc::io nlohmann_json::nlohmann_json opencv_imgcodecs opencv_imgproc opencv_videoio)
 foreach(module core control calibration vision sim io apps)
   file(GLOB SMBC_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*_test.cpp)

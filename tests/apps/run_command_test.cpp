@@ -17,6 +17,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/videoio.hpp>
 
+#include "closed_loop.hpp"
 #include "mosquitto_broker.hpp"
 #include "smbc/control/controller.hpp"
 #include "smbc/control/plant.hpp"
@@ -29,7 +30,10 @@
 namespace {
 
 using namespace smbc;
+using test::Child;
 using test::quote;
+using test::spawn;
+using test::UdpListener;
 using test::TempDir;
 namespace fs = std::filesystem;
 
@@ -163,55 +167,6 @@ TEST_F(RunOnSample, CommandsFollowTheControllerOnTheTruePoses) {
   stats("wheel speeds over 10 frames (m/s)", wheel_errors, 0.05, 0.1);
 }
 
-// A child process whose pid the test knows (popen hides it): stdout and stderr to files.
-struct Child {
-  pid_t pid = -1;
-  int wait_exit() const {
-    int status = 0;
-    ::waitpid(pid, &status, 0);
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -WTERMSIG(status);
-  }
-};
-
-Child spawn(const std::string& args, const fs::path& out, const fs::path& err) {
-  const std::string cmd = "exec " + quote(SMBC_EXE) + " " + args + " >" + quote(out.string()) + " 2>" + quote(err.string());
-  Child c;
-  c.pid = ::fork();
-  if (c.pid == 0) {
-    ::execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
-    ::_exit(127);
-  }
-  return c;
-}
-
-// A UDP socket on a free loopback port.
-struct UdpListener {
-  int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
-  int port = 0;
-  UdpListener() {
-    sockaddr_in a{};
-    a.sin_family = AF_INET;
-    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    ::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a);
-    socklen_t n = sizeof a;
-    ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &n);
-    port = ntohs(a.sin_port);
-  }
-  ~UdpListener() { ::close(fd); }
-  // The datagrams that arrive within timeout_ms of each other.
-  std::vector<nlohmann::json> receive(int timeout_ms, std::size_t at_least = 0) const {
-    std::vector<nlohmann::json> got;
-    std::array<char, 65536> buf{};
-    pollfd p{fd, POLLIN, 0};
-    while (::poll(&p, 1, timeout_ms) > 0) {
-      const auto n = ::recv(fd, buf.data(), buf.size(), 0);
-      if (n > 0) got.push_back(nlohmann::json::parse(std::string(buf.data(), static_cast<std::size_t>(n))));
-      if (at_least && got.size() >= at_least) break;
-    }
-    return got;
-  }
-};
-
 // The live path: a GStreamer pipeline plays the sample at its real rate (appsink sync), smbc run
 // sends to UDP, CSV, a serial line (a pseudo-terminal, with the robot's link template) and MQTT (a
 // real broker); SIGINT after about a second: exit 130, zero last on every sink, outputs whole.
@@ -240,7 +195,7 @@ TEST(RunLive, GStreamerSourceStopsOnSigintWithZeroOnEverySink) {
   // About a second of frames at 30 fps, then SIGINT.
   const auto first = udp.receive(10000, 30);
   ASSERT_GE(first.size(), 30u) << test::read_text(tmp.path() / "stderr.txt");
-  ::kill(c.pid, SIGINT);
+  ::kill(c.pid(), SIGINT);
   EXPECT_EQ(c.wait_exit(), 130) << test::read_text(tmp.path() / "stderr.txt");
   // UDP.
   const auto rest = udp.receive(200);
@@ -288,12 +243,6 @@ TEST(RunLive, GStreamerSourceStopsOnSigintWithZeroOnEverySink) {
   EXPECT_EQ(static_cast<int>(overlay.get(cv::CAP_PROP_FRAME_COUNT)), summary["frames"].get<int>());
 }
 
-// A free UDP port on loopback (bound and released: good enough for a test).
-int free_udp_port() {
-  UdpListener probe;
-  return probe.port;
-}
-
 // The live path closed on one machine: `smbc sim --serve` plays a small table in real time,
 // streaming its camera as RTP/JPEG over UDP and driving its robot from the commands it gets on
 // UDP; `smbc run --camera` reads the stream as a live source and sends the commands. The robot
@@ -322,32 +271,16 @@ robots:
   // The table's calibration and robots.yaml, as a user would make them for a real one.
   const fs::path rec = tmp.path() / "rec";
   ASSERT_EQ(test::run("synth " + quote(scenario.string()) + " --out " + quote(rec.string()) + " --duration 0.05").exit_code, 0);
-  const int video = free_udp_port(), commands = free_udp_port();
-  const std::string serve = "appsrc ! videoconvert ! video/x-raw,format=I420 ! jpegenc ! rtpjpegpay ! udpsink "
-                            "host=127.0.0.1 sync=false port=" + std::to_string(video);
-  const std::string camera = "udpsrc port=" + std::to_string(video) +
-                             " buffer-size=4000000 caps=\"application/x-rtp,media=video,encoding-name=JPEG,payload=26,"
-                             "clock-rate=90000\" ! rtpjpegdepay ! jpegdec ! videoconvert ! video/x-raw,format=BGR ! "
-                             "appsink sync=false drop=true max-buffers=1";
-  const std::string link = "udp://127.0.0.1:" + std::to_string(commands);
-  Child table = spawn("sim " + quote(scenario.string()) + " --out " + quote((tmp.path() / "sim").string()) +
-                          " --serve " + quote(serve) + " --listen " + link,
-                      tmp.path() / "sim.out", tmp.path() / "sim.err");
-  Child run = spawn("run --camera " + quote(camera) + " --latency 0.05 --calib " + quote((rec / "camera.yaml").string()) +
-                        " --config " + quote((rec / "robots.yaml").string()) + " --out " +
-                        quote((tmp.path() / "run").string()) + " --no-window --send " + link,
-                    tmp.path() / "run.out", tmp.path() / "run.err");
-  EXPECT_EQ(table.wait_exit(), 0) << test::read_text(tmp.path() / "sim.err");
-  // The stream has stopped: the watchdog zeroes the robot before the SIGINT.
-  std::this_thread::sleep_for(std::chrono::milliseconds(700));
-  ::kill(run.pid, SIGINT);
-  EXPECT_EQ(run.wait_exit(), 130) << test::read_text(tmp.path() / "run.err");
-  const auto sim = nlohmann::json::parse(test::read_text(tmp.path() / "sim/summary.json"));
+  const auto loop = test::run_closed_loop(scenario, rec / "camera.yaml", rec / "robots.yaml", tmp.path(), 0.05);
+  EXPECT_EQ(loop.sim_exit, 0) << loop.sim_err;
+  EXPECT_EQ(loop.run_exit, 130) << loop.run_err;
+  ASSERT_TRUE(loop.sim.is_object() && loop.run.is_object()) << loop.sim_err << loop.run_err;
+  const auto& sim = loop.sim;
   EXPECT_TRUE(sim["all_reached"].get<bool>()) << sim.dump(2);
   EXPECT_FALSE(sim["any_collision"].get<bool>());
   EXPECT_LT(sim["end_time_s"].get<double>(), 12.0);
   EXPECT_GT(sim["serve"]["commands_received"].get<int>(), 30);
-  const auto summary = nlohmann::json::parse(test::read_text(tmp.path() / "run/summary.json"));
+  const auto& summary = loop.run;
   EXPECT_GT(summary["robots"][0]["detection_rate"].get<double>(), 0.9);
   EXPECT_GE(summary["watchdog_stops"].get<int>(), 1);
   std::cerr << "reached in " << sim["end_time_s"] << " s; run: " << summary["frames"] << " frames, "

@@ -3,22 +3,14 @@
 // process dies). Tests GTEST_SKIP() when the broker is not installed (scripts/setup installs it).
 #pragma once
 
-#include <arpa/inet.h>
-#include <fcntl.h>
-#include <netinet/in.h>
 #include <pwd.h>
-#include <signal.h>
-#include <sys/prctl.h>
-#include <sys/socket.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <chrono>
 #include <stdexcept>
 #include <string>
 #include <thread>
 
-#include "test_support.hpp"
+#include "child_process.hpp"
 
 namespace smbc::test {
 
@@ -26,23 +18,6 @@ inline constexpr const char* kMosquittoPath = "/usr/sbin/mosquitto";
 inline constexpr const char* kNoMosquitto = "/usr/sbin/mosquitto is not installed; run scripts/setup";
 
 inline bool mosquitto_available() { return ::access(kMosquittoPath, X_OK) == 0; }
-
-// A port of 127.0.0.1 that was free a moment ago (bound to port 0, read back, closed).
-inline int free_port(int type = SOCK_STREAM) {
-  const int fd = ::socket(AF_INET, type, 0);
-  if (fd < 0) throw std::runtime_error("socket failed");
-  sockaddr_in addr{};
-  addr.sin_family = AF_INET;
-  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  socklen_t len = sizeof addr;
-  if (::bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0 ||
-      ::getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &len) != 0) {
-    ::close(fd);
-    throw std::runtime_error("cannot bind a free port");
-  }
-  ::close(fd);
-  return ntohs(addr.sin_port);
-}
 
 // Whether something accepts TCP connections on 127.0.0.1:port.
 inline bool accepts_connections(int port) {
@@ -65,19 +40,14 @@ class MosquittoBroker {
   MosquittoBroker& operator=(const MosquittoBroker&) = delete;
 
   int port() const { return port_; }
-  bool running() const { return pid_ > 0; }
+  bool running() const { return child_.pid() > 0; }
 
   // Kills the broker now (a lost broker, for the clients).
-  void stop() {
-    if (pid_ <= 0) return;
-    ::kill(pid_, SIGKILL);
-    ::waitpid(pid_, nullptr, 0);
-    pid_ = -1;
-  }
+  void stop() { child_ = Child(); }
 
   // Starts it again on the same port.
   void start() {
-    if (pid_ > 0) return;
+    if (running()) return;
     const passwd* user = ::getpwuid(::geteuid());
     // As root, mosquitto would drop to the user "mosquitto", who cannot read our temp folder.
     const std::string config = dir_.write("mosquitto.conf", "listener " + std::to_string(port_) +
@@ -85,26 +55,11 @@ class MosquittoBroker {
                                                                 "log_dest none\nuser " +
                                                                 std::string(user ? user->pw_name : "root") + "\n")
                                    .string();
-    const pid_t parent = ::getpid();
-    pid_ = ::fork();
-    if (pid_ < 0) throw std::runtime_error("fork failed");
-    if (pid_ == 0) {  // only async-signal-safe calls from here: the parent may have threads
-      ::prctl(PR_SET_PDEATHSIG, SIGKILL);
-      if (::getppid() != parent) ::_exit(126);
-      const int null = ::open("/dev/null", O_RDWR);
-      ::dup2(null, 0);
-      ::dup2(null, 1);
-      ::dup2(null, 2);
-      ::execl(kMosquittoPath, kMosquittoPath, "-c", config.c_str(), static_cast<char*>(nullptr));
-      ::_exit(127);
-    }
+    child_ = spawn_shell("exec " + quote(kMosquittoPath) + " -c " + quote(config) + " >/dev/null 2>&1");
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(2);
     while (!accepts_connections(port_)) {
-      int status = 0;
-      if (::waitpid(pid_, &status, WNOHANG) == pid_) {
-        pid_ = -1;
+      if (child_.exited())
         throw std::runtime_error("mosquitto exited at start (port " + std::to_string(port_) + " taken?)");
-      }
       if (std::chrono::steady_clock::now() > deadline) {
         stop();
         throw std::runtime_error("mosquitto did not listen on port " + std::to_string(port_) + " within 2 s");
@@ -116,7 +71,7 @@ class MosquittoBroker {
  private:
   TempDir dir_;
   int port_;
-  pid_t pid_ = -1;
+  Child child_;
 };
 
 }  // namespace smbc::test
