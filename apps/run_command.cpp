@@ -102,7 +102,7 @@ sim::Arena camera_footprint(const calibration::CameraModel& cam) {
 
 const char* kLogHeader =
     "frame,t,robot,status,observed,x,y,yaw,command,v,omega,v_R,v_L,v_ref,phi_ref,dphi_oa,dphi_dtg,A,B,f_obs,"
-    "min_range,latency_ms\n";
+    "min_range,latency_ms,goal_x,goal_y\n";
 
 std::string number(double v) { return std::isfinite(v) ? core::format_exact(v) : (std::isnan(v) ? "" : "inf"); }
 
@@ -139,8 +139,9 @@ class Run {
   std::vector<double> latencies_ms_;
   std::uint64_t frames_ = 0, dropped_ = 0, watchdog_stops_ = 0;
   double last_t_ = 0.0;  // s, the last frame's time
-  bool stopped_ = false, quit_ = false, show_ = false;
+  bool stopped_ = false, quit_ = false, show_ = false, window_made_ = false;
   int selected_ = 0;
+  std::optional<cv::Point> click_;  // set by the window's mouse callback, in the loop's thread
 };
 
 void Run::load() {
@@ -232,7 +233,8 @@ void Run::log_frame(const io::Frame& frame, const vision::FrameOutput& out, cons
          << number(cmds[i].omega) << ',' << number(cmds[i].v_R) << ',' << number(cmds[i].v_L) << ','
          << number(tr.v_ref) << ',' << number(tr.phi_ref) << ',' << number(tr.dphi_oa) << ',' << number(tr.dphi_dtg)
          << ',' << number(tr.a) << ',' << number(tr.b) << ',' << number(tr.f_obs) << ',' << number(tr.min_range) << ','
-         << number(latency_ms) << '\n';
+         << number(latency_ms) << ',' << number(pipeline_->robots()[i].goal.x()) << ','
+         << number(pipeline_->robots()[i].goal.y()) << '\n';
     auto& t = tally_[i];
     t.observed += r.observed ? 1 : 0;
     t.tracked += r.status == vision::TrackStatus::Tracked ? 1 : 0;
@@ -243,33 +245,31 @@ void Run::log_frame(const io::Frame& frame, const vision::FrameOutput& out, cons
 }
 
 // The live window: number keys select a robot, a click sets its goal (on the floor), space stops
-// and resumes all, q quits.
+// and resumes all, q quits. No toolbar (GUI_NORMAL): the image is the whole window, so a click's
+// window position is its pixel.
 void Run::window(const cv::Mat& shown) {
   static constexpr const char* kName = "smbc run";
-  if (!show_) return;
-  static struct Click {
-    bool pending = false;
-    cv::Point px;
-  } click;
-  static bool made = false;
-  if (!made) {
-    cv::namedWindow(kName, cv::WINDOW_AUTOSIZE);
-    cv::setMouseCallback(kName, [](int event, int x, int y, int, void*) {
-      if (event == cv::EVENT_LBUTTONDOWN) click = {true, {x, y}};
-    });
-    made = true;
+  if (!window_made_) {
+    cv::namedWindow(kName, cv::WINDOW_AUTOSIZE | cv::WINDOW_GUI_NORMAL);
+    cv::setMouseCallback(
+        kName,
+        [](int event, int x, int y, int, void* self) {
+          if (event == cv::EVENT_LBUTTONDOWN) static_cast<Run*>(self)->click_ = cv::Point(x, y);
+        },
+        this);
+    window_made_ = true;
   }
   cv::imshow(kName, shown);
   const int key = cv::waitKey(1);
   if (key == 'q' || key == 27) quit_ = true;
   if (key == ' ') stopped_ = !stopped_;
   if (key >= '1' && key <= '9' && static_cast<std::size_t>(key - '1') < robots_.size()) selected_ = key - '1';
-  if (click.pending) {
-    click.pending = false;
-    if (const auto p = camera_->backproject(Eigen::Vector2d(click.px.x, click.px.y), 0.0)) {
+  if (click_) {
+    if (const auto p = camera_->backproject(Eigen::Vector2d(click_->x, click_->y), 0.0)) {
       pipeline_->set_goal(static_cast<std::size_t>(selected_), p->head<2>());
       overlay_->set_goal(static_cast<std::size_t>(selected_), p->head<2>());
     }
+    click_.reset();
   }
 }
 
@@ -312,7 +312,7 @@ std::string Run::loop(FrameSink* overlay) {
       cv::Mat shown = frame.image.clone();
       overlay_->draw(shown, out, selected_);
       if (overlay) overlay->write(shown, frames_);
-      window(shown);
+      if (show_) window(shown);
     }
     ++frames_;
     last_t_ = frame.t;

@@ -1,24 +1,24 @@
 // smbc run end to end: on the sample recording (commands against the controller on the true
 // poses), live through a GStreamer pipeline that plays the sample at its real rate (stopped by
-// SIGINT: the last command on every sink is zero), and bad input (one line, exit 2, no outputs).
-#include <arpa/inet.h>
-#include <gtest/gtest.h>
-#include <netinet/in.h>
-#include <poll.h>
+// SIGINT: the last command on every sink is zero), its window driven by keys and a click in a
+// private X server, closed loop against `smbc sim --serve`, and bad input (one line, exit 2, no
+// outputs).
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <pty.h>
-#include <sys/socket.h>
 
-#include <thread>
-
+#include <chrono>
 #include <cmath>
 #include <csignal>
+#include <cstdlib>
 #include <map>
+#include <thread>
 #include <nlohmann/json.hpp>
 #include <opencv2/videoio.hpp>
 
 #include "closed_loop.hpp"
 #include "mosquitto_broker.hpp"
+#include "smbc/calibration/camera_model.hpp"
 #include "smbc/control/controller.hpp"
 #include "smbc/control/plant.hpp"
 #include "smbc/core/angle.hpp"
@@ -241,6 +241,134 @@ TEST(RunLive, GStreamerSourceStopsOnSigintWithZeroOnEverySink) {
   cv::VideoCapture overlay((tmp.path() / "out/overlay.mp4").string(), cv::CAP_FFMPEG);
   ASSERT_TRUE(overlay.isOpened());
   EXPECT_EQ(static_cast<int>(overlay.get(cv::CAP_PROP_FRAME_COUNT)), summary["frames"].get<int>());
+}
+
+// Whether PROGRAM is on the PATH.
+bool on_path(const std::string& program) {
+  return std::system(("command -v " + program + " >/dev/null 2>&1").c_str()) == 0;
+}
+
+// What a shell command prints on stdout (trailing newline dropped).
+std::string output_of(const std::string& command) {
+  std::string out;
+  if (FILE* pipe = ::popen(command.c_str(), "r")) {
+    std::array<char, 256> buf{};
+    for (std::size_t n; (n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0;) out.append(buf.data(), n);
+    ::pclose(pipe);
+  }
+  while (!out.empty() && out.back() == '\n') out.pop_back();
+  return out;
+}
+
+// A private X server (Xvfb, no window manager) for a window test; its display name once it is ready.
+class VirtualDisplay {
+ public:
+  VirtualDisplay() {
+    const fs::path ready = dir_.path() / "display";
+    // -displayfd: Xvfb picks a free display and writes its number once it accepts clients.
+    server_ = test::spawn_shell("exec Xvfb -displayfd 1 -screen 0 1600x1000x24 -nolisten tcp >" + quote(ready.string()) +
+                                " 2>/dev/null");
+    for (int i = 0; i < 500 && name_.empty(); ++i) {
+      const std::string n = test::read_text(ready);
+      if (!n.empty() && n.back() == '\n') name_ = ":" + n.substr(0, n.size() - 1);
+      else std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+  }
+  const std::string& name() const { return name_; }  // empty: it did not start within 5 s
+  // `xdotool ARGS` on this display; what it prints.
+  std::string xdotool(const std::string& args) const {
+    return output_of("DISPLAY=" + name_ + " timeout 10 xdotool " + args + " 2>/dev/null");
+  }
+
+ private:
+  TempDir dir_;
+  Child server_;
+  std::string name_;
+};
+
+// The live window, driven as a user does, with keys and a click in a real X server: 2 selects the
+// second robot, a click sets its goal on the floor (the first robot's goal stays), space stops all
+// and space resumes, q quits (exit 0, zero commands last).
+TEST(RunWindow, KeysAndAClickDriveTheRun) {
+  if (!on_path("Xvfb") || !on_path("xdotool")) GTEST_SKIP() << "Xvfb or xdotool is not installed; run scripts/setup";
+  // Qt's own allocations at exit, and a GUI in real time: not run under the sanitizers.
+  if (SMBC_SANITIZED) GTEST_SKIP() << "window test: not run under the sanitizers";
+  TempDir tmp;
+  VirtualDisplay display;
+  ASSERT_FALSE(display.name().empty()) << "Xvfb did not start";
+  // The sample's robot and a second one whose tag is not in the video (lost: zero commands).
+  std::string config = test::read_text(kSample / "robots.yaml");
+  config += R"(  - name: "other"
+    goal: {x: 1, y: 3}
+    robot: {axle_length: 0.2, wheel_radius: 0.03, body_radius: 0.1, max_wheel_speed: 0.4, max_wheel_accel: 2}
+    tag: {family: "tag36h11", id: 9, size: 0.08, offset: [0, 0], yaw_deg: 0}
+)";
+  const fs::path robots = tmp.write("robots.yaml", config);
+  const std::string pipeline = "filesrc location=" + (kSample / "doors.mp4").string() +
+                               " ! qtdemux ! avdec_h264 ! videoconvert ! video/x-raw,format=BGR ! appsink sync=true";
+  const fs::path csv = tmp.path() / "commands.csv";
+  Child c = test::spawn_shell("DISPLAY=" + display.name() + " XDG_RUNTIME_DIR=" + quote(tmp.path().string()) + " exec " +
+                              quote(SMBC_EXE) + " run --camera " + quote(pipeline) + " --calib " +
+                              quote((kSample / "camera.yaml").string()) + " --config " + quote(robots.string()) +
+                              " --no-overlay --out " + quote((tmp.path() / "out").string()) + " --send " +
+                              quote("csv:" + csv.string()) + " >/dev/null 2>" + quote((tmp.path() / "stderr.txt").string()));
+  const std::string window = display.xdotool("search --sync --name '^smbc run$'");
+  ASSERT_FALSE(window.empty()) << "no window: " << test::read_text(tmp.path() / "stderr.txt");
+  // Where the floor point (3, 1) is in the image: a click there is a goal at (3, 1).
+  const auto camera = calibration::load_camera_yaml(kSample / "camera.yaml");
+  const auto px = camera.project(Eigen::Vector3d(3.0, 1.0, 0.0));
+  ASSERT_TRUE(px.has_value());
+  const auto pause = [] { std::this_thread::sleep_for(std::chrono::milliseconds(500)); };
+  pause();
+  display.xdotool("key --window " + window + " 2");
+  pause();
+  display.xdotool("mousemove --window " + window + " " + std::to_string(std::lround(px->x())) + " " +
+                  std::to_string(std::lround(px->y())) + " click 1");
+  pause();
+  display.xdotool("key --window " + window + " space");
+  pause();
+  display.xdotool("key --window " + window + " space");
+  pause();
+  display.xdotool("key --window " + window + " q");
+  EXPECT_EQ(c.wait_exit(), 0) << test::read_text(tmp.path() / "stderr.txt");
+
+  const auto summary = nlohmann::json::parse(test::read_text(tmp.path() / "out/summary.json"));
+  EXPECT_EQ(summary["end"], "quit");
+  const auto& agent = summary["robots"][0]["goal"];
+  EXPECT_EQ(agent[0].get<double>(), 5.5);
+  EXPECT_EQ(agent[1].get<double>(), 2.0);
+  const auto& other = summary["robots"][1]["goal"];
+  EXPECT_NEAR(other[0].get<double>(), 3.0, 0.015);
+  EXPECT_NEAR(other[1].get<double>(), 1.0, 0.015);
+  // The log: the other robot's goal moves once; the agent's commands stop in one block of frames
+  // and resume after it.
+  const test::Table log = test::read_table(tmp.path() / "out/log.csv");
+  std::string agent_statuses;  // one letter per frame: s stopped, m moving (a command not zero)
+  int goal_changes = 0;
+  double last_goal_x = 1.0;
+  for (std::size_t r = 0; r < log.rows.size(); ++r) {
+    if (log.cell(r, "robot") == "other") {
+      goal_changes += log.number(r, "goal_x") != last_goal_x ? 1 : 0;
+      last_goal_x = log.number(r, "goal_x");
+    } else if (log.cell(r, "command") == "stopped") {
+      agent_statuses += 's';
+    } else if (log.number(r, "v_R") != 0.0 || log.number(r, "v_L") != 0.0) {
+      agent_statuses += 'm';
+    }
+  }
+  EXPECT_EQ(goal_changes, 1);
+  const auto first_stop = agent_statuses.find('s');
+  ASSERT_NE(first_stop, std::string::npos) << "space did not stop the robots";
+  const auto resumed = agent_statuses.find('m', first_stop);
+  ASSERT_NE(resumed, std::string::npos) << "space did not resume the robots";
+  EXPECT_EQ(agent_statuses.find('s', resumed), std::string::npos) << agent_statuses;
+  EXPECT_GE(resumed - first_stop, 5u) << "stopped for about half a second at 30 fps";
+  std::cerr << "the click set (" << other[0] << ", " << other[1] << "); stopped for " << resumed - first_stop
+            << " frames\n";
+  const test::Table cmds = test::read_table(csv);
+  ASSERT_FALSE(cmds.rows.empty());
+  EXPECT_EQ(cmds.cell(cmds.rows.size() - 1, "status"), "stopped");
+  EXPECT_EQ(cmds.number(cmds.rows.size() - 1, "v_R"), 0.0);
 }
 
 // The live path closed on one machine: `smbc sim --serve` plays a small table in real time,
