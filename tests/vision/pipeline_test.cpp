@@ -76,10 +76,13 @@ TEST(Pipeline, TracksRobotsThatFollowItsCommandsToAMillimetre) {
       EXPECT_LT(std::abs(core::wrap_angle(r.pose.yaw - b.robots[i].pose.yaw)), core::deg_to_rad(0.5));
       EXPECT_FALSE(r.scan.empty());
     }
-    // After the first frame, while both are tracked, only windows are searched (a whole frame every 30).
+    // After the first frame, while both are tracked, the windows and one band of the periodic
+    // sweep are searched, never the whole frame.
     if (k > 0) {
       EXPECT_FALSE(out.whole_frame) << k;
       EXPECT_FALSE(out.windows.empty());
+      ASSERT_LE(out.bands.size(), 1u);
+      for (const auto& band : out.bands) EXPECT_LT(band.area(), b.camera.intrinsics().width * b.camera.intrinsics().height / 4);
     }
     for (std::size_t i = 0; i < 2; ++i)
       b.robots[i].velocity = control::body_velocity(out.robots[i].control.wheels, b.config[i].config.axle_length);
@@ -140,6 +143,12 @@ TEST(Pipeline, ARobotOutOfViewIsPredictedThenLostWithAZeroCommand) {
   EXPECT_EQ(out.robots[1].control.wheels.right, 0.0);
   EXPECT_EQ(out.robots[1].control.wheels.left, 0.0);
   EXPECT_EQ(out.robots[0].status, vision::TrackStatus::Tracked);
+  // Put back somewhere else: the lost robots' sweep finds it within one sweep (10 frames).
+  b.robots[1].pose = {1.0, 1.4, 2.0};
+  int found_after = 0;
+  for (int j = k + 1; j <= k + 12; ++j, ++found_after)
+    if (p.process(b.frame(j * dt, j), j * dt).robots[1].status == vision::TrackStatus::Tracked) break;
+  EXPECT_LT(found_after, 10);
 }
 
 TEST(Pipeline, ARobotNeverSeenIsLostAndNotMadeUp) {
@@ -153,14 +162,19 @@ TEST(Pipeline, ARobotNeverSeenIsLostAndNotMadeUp) {
   EXPECT_TRUE(out.robots[1].scan.empty());
   EXPECT_EQ(out.robots[1].control.wheels.right, 0.0);
   EXPECT_EQ(out.tags.unknown_ids, std::vector<int>{5});
-  // A robot that is not on the table costs a whole frame at full resolution only every
-  // roi.lost_search_every (10) frames; robot 0, tracked, is searched in its window in between.
+  // A robot that is not on the table costs no frame a whole search: the frame is swept at full
+  // resolution in bands, one a frame, over roi.lost_search_every (10) frames, which together
+  // cover the image; robot 0, tracked, is searched in its window meanwhile.
+  cv::Mat covered = cv::Mat::zeros(b.camera.intrinsics().height, b.camera.intrinsics().width, CV_8UC1);
   for (int k = 1; k <= 20; ++k) {
     const auto& o = p.process(b.frame(k / 30.0, k), k / 30.0);
-    EXPECT_EQ(o.whole_frame, k % 10 == 0) << k;
+    EXPECT_FALSE(o.whole_frame) << k;
+    ASSERT_FALSE(o.bands.empty()) << k;
+    covered(o.bands.back()).setTo(255);
     EXPECT_EQ(o.robots[0].status, vision::TrackStatus::Tracked);
     EXPECT_EQ(o.robots[1].status, vision::TrackStatus::Lost);
   }
+  EXPECT_EQ(cv::countNonZero(covered), covered.rows * covered.cols);
 }
 
 TEST(Pipeline, TwoRobotsShowingOneIdAreReportedAndNeitherPoseIsUsed) {

@@ -99,3 +99,47 @@ TEST(RegionsOfInterest, DetectInWindowsFindsTheTagsTheWholeFrameFindsWithTheSame
   vision::merge_detections(merged, {moved});
   EXPECT_EQ(merged.size(), 4u);
 }
+
+// Step 4: over `every` frames the bands cover the image, neighbours overlap by the overlap, and a
+// tag with its white border anywhere in the image (at any yaw) is whole in at least one band.
+TEST(RegionsOfInterest, SweepBandsCoverTheImageAndHoldEveryTagWhole) {
+  const auto cam = camera();
+  const auto& k = cam.intrinsics();
+  const cv::Size image(k.width, k.height);
+  const std::vector<vision::TagMount> mounts{{.id = 0, .size = 0.08, .height = 0.08}, {.id = 1, .size = 0.12, .height = 0.0}};
+  const vision::RoiParams p;
+  const int overlap = vision::sweep_overlap_px(cam, mounts, p);
+  ASSERT_GT(overlap, 0);
+  for (int every : {1, 3, 10, 1000}) {
+    std::vector<cv::Rect> bands;
+    for (std::uint64_t f = 0; f < static_cast<std::uint64_t>(every); ++f) {
+      const cv::Rect b = vision::sweep_band(image, every, f + 7 * static_cast<std::uint64_t>(every), overlap);
+      if (!b.empty()) bands.push_back(b);
+    }
+    ASSERT_FALSE(bands.empty()) << every;
+    EXPECT_LE(static_cast<int>(bands.size()), every);
+    cv::Mat covered = cv::Mat::zeros(image, CV_8UC1);
+    for (std::size_t i = 0; i < bands.size(); ++i) {
+      EXPECT_EQ(bands[i] & cv::Rect(cv::Point(), image), bands[i]);
+      covered(bands[i]).setTo(255);
+      if (i > 0) {
+        EXPECT_GE((bands[i] & bands[i - 1]).width, std::min(overlap, bands[i - 1].width)) << every;
+      }
+    }
+    EXPECT_EQ(cv::countNonZero(covered), image.area()) << every;
+    if (every == 1) continue;  // one band: the image
+    cv::RNG rng(every);
+    for (int trial = 0; trial < 300; ++trial) {
+      const auto& m = mounts[static_cast<std::size_t>(trial % 2)];
+      const control::Pose2 robot{rng.uniform(-0.5, 2.5), rng.uniform(-0.5, 2.5), rng.uniform(-M_PI, M_PI)};
+      vision::RoiParams border;
+      border.margin = m.size / 8.0;
+      border.pad_px = 0;
+      const cv::Rect tag = vision::search_window(cam, robot, m, border);
+      if (tag.empty() || tag.x == 0 || tag.y == 0 || tag.br().x == image.width || tag.br().y == image.height)
+        continue;  // not whole in the image
+      EXPECT_TRUE(std::any_of(bands.begin(), bands.end(), [&](const cv::Rect& b) { return (b & tag) == tag; }))
+          << "every " << every << ", tag at " << tag;
+    }
+  }
+}

@@ -318,7 +318,8 @@ void Overlay::draw(cv::Mat& bgr, const FrameOutput& out, int selected_robot) {
   if (params_.obstacles)
     for (const ObstacleBlob& blob : out.obstacles) draw_obstacle(bgr, blob, params_.fill_alpha);
   if (params_.windows)
-    for (const cv::Rect& w : out.windows) cv::rectangle(bgr, w, kWindow, 1);
+    for (const auto* rects : {&out.windows, &out.bands})
+      for (const cv::Rect& w : *rects) cv::rectangle(bgr, w, kWindow, 1);
   if (params_.detections)
     for (const auto& d : out.detections) draw_detection(bgr, d, text_scale_);
   // Step 4: trails under every robot, the selected robot last (on top).

@@ -85,6 +85,7 @@ Pipeline::Pipeline(const calibration::CameraModel& camera, const PipelineParams&
   calibration::TagDetectorParams window = params_.detector;
   window.quad_decimate = params_.roi.quad_decimate;
   window_detector_ = std::make_unique<calibration::TagDetector>(window);
+  sweep_overlap_px_ = sweep_overlap_px(camera_, mounts_, params_.roi);
   out_.robots.resize(robots_.size());
   last_seen_.resize(robots_.size());
   seen_before_.resize(robots_.size());
@@ -129,12 +130,27 @@ void Pipeline::detect(const cv::Mat& gray, double t) {
     if (params_.roi.enabled) out_.windows.push_back(search_window(camera_, *predicted, mounts_[i], params_.roi));
   }
   out_.windows = merge_windows(std::move(out_.windows));
-  const bool search_lost = any_lost && frames_ % params_.roi.lost_search_every == 0;
-  out_.whole_frame =
-      !params_.roi.enabled || search_lost || any_predicted || frames_ % params_.roi.full_frame_every == 0;
   out_.detections = detect_in_windows(*window_detector_, gray, out_.windows);
-  if (out_.whole_frame)
-    merge_detections(out_.detections, (search_lost ? window_detector_ : whole_detector_)->detect(gray));
+  // The first frame and a robot just missed in its window: the whole frame at once (finding it
+  // again now matters more than this frame's time); otherwise sweeps, a band per frame.
+  out_.whole_frame = !params_.roi.enabled || frames_ == 0 || any_predicted;
+  out_.bands.clear();
+  if (out_.whole_frame) {
+    merge_detections(out_.detections, (frames_ == 0 ? window_detector_ : whole_detector_)->detect(gray));
+  } else {
+    const cv::Rect periodic = sweep_band(gray.size(), params_.roi.full_frame_every, static_cast<std::uint64_t>(frames_), sweep_overlap_px_);
+    if (!periodic.empty()) {
+      merge_detections(out_.detections, detect_in_windows(*whole_detector_, gray, std::span(&periodic, 1)));
+      out_.bands.push_back(periodic);
+    }
+  }
+  if (any_lost && params_.roi.enabled && frames_ > 0) {
+    const cv::Rect lost = sweep_band(gray.size(), params_.roi.lost_search_every, static_cast<std::uint64_t>(frames_), sweep_overlap_px_);
+    if (!lost.empty()) {
+      merge_detections(out_.detections, detect_in_windows(*window_detector_, gray, std::span(&lost, 1)));
+      out_.bands.push_back(lost);
+    }
+  }
   out_.tags = observe_tags(out_.detections, camera_, mounts_, params_.tags);
   for (std::size_t i = 0; i < n; ++i) {
     const RobotObservation& o = out_.tags.robots[i];

@@ -58,6 +58,38 @@ std::vector<cv::Rect> merge_windows(std::vector<cv::Rect> windows) {
   return windows;
 }
 
+int sweep_overlap_px(const calibration::CameraModel& camera, std::span<const TagMount> mounts, const RoiParams& params) {
+  const auto& k = camera.intrinsics();
+  const bool across_u = k.width >= k.height;  // the bands' edges cross the long side
+  constexpr int kSamples = 9;                 // per image side, corners and edges included
+  int widest = 0;
+  for (const TagMount& m : mounts) {
+    RoiParams border = params;
+    border.margin = m.size / 8.0;
+    const TagMount centred{m.id, m.size, Eigen::Vector2d::Zero(), 0.0, m.height};
+    for (int i = 0; i < kSamples; ++i)
+      for (int j = 0; j < kSamples; ++j) {
+        const Eigen::Vector2d px(k.width * i / (kSamples - 1.0), k.height * j / (kSamples - 1.0));
+        const auto at = camera.backproject(px, m.height);
+        if (!at) continue;
+        const cv::Rect w = search_window(camera, {at->x(), at->y(), M_PI / 4.0}, centred, border);
+        widest = std::max(widest, across_u ? w.width : w.height);
+      }
+  }
+  return widest;
+}
+
+cv::Rect sweep_band(cv::Size image, int every, std::uint64_t frame, int overlap_px) {
+  const bool across_u = image.width >= image.height;
+  const int side = across_u ? image.width : image.height;
+  const int bands = std::clamp(side / std::max(overlap_px, 1), 1, std::max(every, 1));
+  const int b = static_cast<int>(frame % static_cast<std::uint64_t>(std::max(every, 1)));
+  if (b >= bands) return {};
+  const int lo = std::max(0, static_cast<int>(static_cast<std::int64_t>(side) * b / bands) - overlap_px);
+  const int hi = static_cast<int>(static_cast<std::int64_t>(side) * (b + 1) / bands);
+  return across_u ? cv::Rect(lo, 0, hi - lo, image.height) : cv::Rect(0, lo, image.width, hi - lo);
+}
+
 std::vector<calibration::TagDetection> detect_in_windows(const calibration::TagDetector& detector, const cv::Mat& gray,
                                                          std::span<const cv::Rect> windows) {
   std::vector<calibration::TagDetection> out;

@@ -5,7 +5,7 @@
 //   1. Every robot that is not lost has its estimate appended to its trail (the oldest point
 //      dropped beyond trail_length) and kept as its last pose, where it is labelled once lost.
 //   2. Obstacle blobs: their top faces' outlines (already in pixels), filled translucent.
-//   3. The regions of interest searched at full resolution (thin, dim), then every tag detection:
+//   3. The regions of interest and the sweeps' bands searched (thin, dim), then every tag detection:
 //      its quadrilateral, a dot on its first corner (libapriltag's order) and its id.
 //   4. Per robot, trail first (at the tag height: where the drawn body is). Not lost: the goal as
 //      a cross on the floor; the range rays from command_pose at ray_height, hits red to the hit
@@ -40,7 +40,7 @@ struct OverlayParams {
   double ray_height = 0.02;
   bool rays = true;
   bool detections = true;
-  bool windows = true;  // the regions of interest searched at full resolution
+  bool windows = true;  // the regions of interest searched at full resolution, and the sweeps' bands
   bool obstacles = true;
   double arrow_length = 0.25;    // m on the floor, F_obs and F_atr
   double phi_ref_length = 0.35;  // m on the floor

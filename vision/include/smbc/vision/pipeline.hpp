@@ -4,12 +4,13 @@
 // the same way, and it never sees a simulator's truth. Per frame:
 //   1. The frame is checked (not empty, the calibration's size, 8 or 16 bits, grey or colour).
 //   2. Every robot that is not lost has its tag predicted to the frame's time and searched at full
-//      resolution in a window around it (regions_of_interest.hpp); a whole frame, with the
-//      detector's own decimation, is searched every roi.full_frame_every frames and whenever such a
-//      robot was missed, its detections merged with the windows'. While a robot is lost, every
-//      roi.lost_search_every frames the whole frame is searched at the windows' resolution instead:
-//      a lost robot stands still (its command is zero), so a small tag that decimation misses
-//      would be missed in every frame.
+//      resolution in a window around it (regions_of_interest.hpp). The whole frame, with the
+//      detector's own decimation, is swept once every roi.full_frame_every frames, one band per
+//      frame, and searched at once whenever such a robot was missed; the first frame is searched
+//      whole at the windows' resolution. While a robot is lost, the whole frame at the windows'
+//      resolution is also swept once every roi.lost_search_every frames: a lost robot stands still
+//      (its command is zero), so a small tag that decimation misses would be missed in every
+//      frame. All detections are merged with the windows'.
 //   3. Detections become robot observations (tag_observations.hpp), which update the trackers;
 //      a robot not observed is predicted, and lost after tracker.lost_after.
 //   4. Obstacles: colour classes, the robots' bodies masked out at their estimates, blobs
@@ -79,8 +80,9 @@ struct RobotOutput {
 
 struct FrameOutput {
   double t = 0.0;          // s, capture time
-  bool whole_frame = false;
+  bool whole_frame = false;        // searched whole (the first frame; a robot just missed)
   std::vector<cv::Rect> windows;  // searched at full resolution
+  std::vector<cv::Rect> bands;    // the sweeps' bands searched (periodic, then lost)
   std::vector<calibration::TagDetection> detections;
   TagObservations tags;
   std::vector<ObstacleBlob> obstacles;
@@ -116,6 +118,7 @@ class Pipeline {
   std::vector<TagMount> mounts_;
   std::vector<double> bearings_;
   std::unique_ptr<calibration::TagDetector> whole_detector_, window_detector_;
+  int sweep_overlap_px_ = 0;
   std::vector<Tracker> trackers_;
   std::vector<control::Controller> controllers_;
   struct Seen {

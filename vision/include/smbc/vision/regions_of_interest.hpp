@@ -8,9 +8,16 @@
 //   2. Windows that overlap are merged into their bounding box until none do, so that no tag is
 //      searched twice and a tag on the seam between two windows is still whole in one.
 //   3. Each window is detected alone and its corners moved back into the image's pixels.
+//   4. Sweeps: a search of the whole frame spread over several frames, one band of the image per
+//      frame, so that no single frame pays for a whole one (a lost robot's search at decimate 1
+//      is 20-90 ms at 720p, several frame periods for the other robots' commands). The bands
+//      run across the image's longer side and overlap by the widest a tag and its white border
+//      can be anywhere in the image (at 45 degrees, where it projects largest), so that every tag
+//      is whole in at least one band.
 #pragma once
 
 #include <opencv2/core.hpp>
+#include <cstdint>
 #include <span>
 #include <vector>
 
@@ -21,9 +28,11 @@ namespace smbc::vision {
 
 struct RoiParams {
   bool enabled = true;        // false: every frame is searched whole
-  int full_frame_every = 30;  // frames; a whole frame at least this often (and whenever a robot is not tracked)
-  // frames; while a robot is lost, a whole frame at the windows' resolution this often: a robot
-  // missing from the table must not make every frame as slow as that (90 ms at 720p)
+  // frames; the whole frame, with the detector's decimation, is swept (step 4) once in this many
+  // frames (and searched at once whenever a robot is not tracked)
+  int full_frame_every = 30;
+  // frames; while a robot is lost, the whole frame at the windows' resolution is swept once in this
+  // many: a robot missing from the table must not make any frame as slow as that (90 ms at 720p)
   int lost_search_every = 10;
   double margin = 0.06;       // m, added to each side of the tag square on its plane (step 1)
   int pad_px = 6;             // px, added to each side of the window
@@ -43,6 +52,15 @@ std::vector<cv::Rect> merge_windows(std::vector<cv::Rect> windows);
 // Step 3: the detections of every window, in the image's pixels (gray: the whole frame, CV_8UC1).
 std::vector<calibration::TagDetection> detect_in_windows(const calibration::TagDetector& detector, const cv::Mat& gray,
                                                          std::span<const cv::Rect> windows);
+
+// Step 4: the overlap of a sweep's bands, px: the widest (across the bands) that any of the tags,
+// grown by its white border (a cell, size / 8) and pad_px, projects anywhere in the image.
+int sweep_overlap_px(const calibration::CameraModel& camera, std::span<const TagMount> mounts, const RoiParams& params);
+
+// Step 4: the band of a sweep over `every` frames that frame number `frame` searches; empty when
+// it searches none. A sweep has min(every, long side / overlap) bands, at least one, each the
+// long side's share plus the overlap before it.
+cv::Rect sweep_band(cv::Size image, int every, std::uint64_t frame, int overlap_px);
 
 // The detections of `extra` added to `base`, less those that `base` already has (same id, centres
 // within 2 px: the same tag found twice), sorted by id.
