@@ -11,53 +11,19 @@
 
 #include "smbc/core/angle.hpp"
 #include "smbc/core/input_error.hpp"
-#include "overhead_camera.hpp"
 #include "smbc/sim/renderer.hpp"
 #include "smbc/sim/scenario.hpp"
 #include "test_support.hpp"
+#include "two_robot_table.hpp"
 
 using namespace smbc;
 using Eigen::Vector2d;
 
 namespace {
 
-struct Bench {
-  calibration::CameraModel camera = test::overhead_camera();
-  sim::World world = [] {
-    sim::World w;
-    w.arena = {0.0, 0.0, 2.0, 2.0, true};
-    w.obstacles.push_back(sim::Box{{1.5, 1.5}, {0.2, 0.3}, 0.3});
-    return w;
-  }();
-  sim::Renderer renderer{camera, sim::RenderParams{}};
-  std::vector<sim::RobotState> robots;
-  std::vector<vision::PipelineRobot> config;
-
-  Bench() {
-    for (int i = 0; i < 2; ++i) {
-      sim::RobotState r;
-      r.pose = {0.5 + 0.6 * i, 0.6, 0.3 * i};
-      r.velocity = {0.2, 0.1 * i};
-      r.look.tag.id = 4 + i;
-      robots.push_back(r);
-      vision::PipelineRobot c;
-      c.name = "r" + std::to_string(i);
-      c.tag.id = r.look.tag.id;
-      c.tag.height = r.look.height;
-      c.goal = {1.8, 0.3};
-      config.push_back(c);
-    }
-  }
-  vision::PipelineParams params() const {
-    vision::PipelineParams p;
-    p.grid = {0.01, 0.0, 0.0, 2.0, 2.0};
-    return p;
-  }
-  cv::Mat frame(double t, std::uint64_t k) const { return renderer.render(world, t, robots, k); }
-  // The robots move at their velocities for dt.
-  void advance(double dt) {
-    for (auto& r : robots) r.pose = control::integrate_pose(r.pose, r.velocity, dt);
-  }
+// Both robots heading for (1.8, 0.3), 0.6 m apart.
+struct Bench : test::TwoRobotTable {
+  Bench() : TwoRobotTable(0.6, {Vector2d(1.8, 0.3), Vector2d(1.8, 0.3)}) {}
 };
 
 }  // namespace
@@ -132,11 +98,19 @@ TEST(Pipeline, ARobotOutOfViewIsPredictedThenLostWithAZeroCommand) {
   p.process(b.frame(0.0, 0), 0.0);
   b.robots[1].pose.x = 50.0;  // carried away, out of the image
   int k = 1;
+  int window_area = 0;  // px, of all windows
   for (; k * dt <= 0.2 + 1e-9; ++k) {  // up to lost_after since the last observation: predicted
     const auto& out = p.process(b.frame(k * dt, k), k * dt);
     EXPECT_EQ(out.robots[1].status, vision::TrackStatus::Predicted) << k;
-    // Once a frame has missed it (k = 1, searched in windows), the whole frame is searched.
-    EXPECT_TRUE(k == 1 || out.whole_frame) << k;
+    // Once a frame has missed it (k = 1), its window grows with the time since it was seen, and
+    // the whole frame is not searched.
+    EXPECT_FALSE(out.whole_frame) << k;
+    int area = 0;
+    for (const auto& w : out.windows) area += w.area();
+    if (k > 1) {
+      EXPECT_GT(area, window_area) << k;
+    }
+    window_area = area;
   }
   const auto& out = p.process(b.frame(k * dt, k), k * dt);
   EXPECT_EQ(out.robots[1].status, vision::TrackStatus::Lost);

@@ -108,6 +108,7 @@ const FrameOutput& Pipeline::process(const cv::Mat& frame, double t) {
   const double dt = frames_ > 0 ? t - last_t_ : params_.nominal_dt;
   out_.t = t;
   detect(gray, t);
+  observe(t);
   find_obstacles_in(bgr);
   control_robots(t, dt);
   ++frames_;
@@ -115,10 +116,10 @@ const FrameOutput& Pipeline::process(const cv::Mat& frame, double t) {
   return out_;
 }
 
-// Steps 2-3.
+// Step 2.
 void Pipeline::detect(const cv::Mat& gray, double t) {
   const std::size_t n = robots_.size();
-  bool any_predicted = false, any_lost = false;
+  bool any_lost = false;
   out_.windows.clear();
   for (std::size_t i = 0; i < n; ++i) {
     const auto predicted = trackers_[i].predict(t);
@@ -126,31 +127,42 @@ void Pipeline::detect(const cv::Mat& gray, double t) {
       any_lost = true;
       continue;
     }
-    any_predicted |= trackers_[i].status(t) != TrackStatus::Tracked;
-    if (params_.roi.enabled) out_.windows.push_back(search_window(camera_, *predicted, mounts_[i], params_.roi));
+    if (!params_.roi.enabled) continue;
+    // A robot missed since it was last seen is at most twice its top speed times that long from
+    // its prediction (both may have gone their fastest, in opposite directions): its window grows
+    // so, instead of the whole frame being searched at a decimation its small tag may not survive.
+    RoiParams roi = params_.roi;
+    if (trackers_[i].status(t) != TrackStatus::Tracked && last_seen_[i])
+      roi.margin += 2.0 * robots_[i].config.max_wheel_speed * (t - last_seen_[i]->t);
+    out_.windows.push_back(search_window(camera_, *predicted, mounts_[i], roi));
   }
   out_.windows = merge_windows(std::move(out_.windows));
   out_.detections = detect_in_windows(*window_detector_, gray, out_.windows);
-  // The first frame and a robot just missed in its window: the whole frame at once (finding it
-  // again now matters more than this frame's time); otherwise sweeps, a band per frame.
-  out_.whole_frame = !params_.roi.enabled || frames_ == 0 || any_predicted;
+  // Without regions of interest every frame is searched whole (at the windows' resolution every
+  // lost_search_every frames while a robot is lost); with them only the first frame is, at the
+  // windows' resolution, and otherwise the whole frame is swept, a band per frame.
+  out_.whole_frame = !params_.roi.enabled || frames_ == 0;
   out_.bands.clear();
+  const auto frame = static_cast<std::uint64_t>(frames_);
   if (out_.whole_frame) {
-    merge_detections(out_.detections, (frames_ == 0 ? window_detector_ : whole_detector_)->detect(gray));
-  } else {
-    const cv::Rect periodic = sweep_band(gray.size(), params_.roi.full_frame_every, static_cast<std::uint64_t>(frames_), sweep_overlap_px_);
-    if (!periodic.empty()) {
-      merge_detections(out_.detections, detect_in_windows(*whole_detector_, gray, std::span(&periodic, 1)));
-      out_.bands.push_back(periodic);
-    }
+    const auto lost_every = static_cast<std::uint64_t>(params_.roi.lost_search_every);
+    const bool fine = frames_ == 0 || (any_lost && frame % lost_every == 0);
+    merge_detections(out_.detections, (fine ? window_detector_ : whole_detector_)->detect(gray));
+    return;
   }
-  if (any_lost && params_.roi.enabled && frames_ > 0) {
-    const cv::Rect lost = sweep_band(gray.size(), params_.roi.lost_search_every, static_cast<std::uint64_t>(frames_), sweep_overlap_px_);
-    if (!lost.empty()) {
-      merge_detections(out_.detections, detect_in_windows(*window_detector_, gray, std::span(&lost, 1)));
-      out_.bands.push_back(lost);
-    }
-  }
+  const auto sweep = [&](int every, const calibration::TagDetector& detector) {
+    const cv::Rect band = sweep_band(gray.size(), every, frame, sweep_overlap_px_);
+    if (band.empty()) return;
+    merge_detections(out_.detections, detect_in_windows(detector, gray, std::span(&band, 1)));
+    out_.bands.push_back(band);
+  };
+  sweep(params_.roi.full_frame_every, *whole_detector_);
+  if (any_lost) sweep(params_.roi.lost_search_every, *window_detector_);
+}
+
+// Step 3.
+void Pipeline::observe(double t) {
+  const std::size_t n = robots_.size();
   out_.tags = observe_tags(out_.detections, camera_, mounts_, params_.tags);
   for (std::size_t i = 0; i < n; ++i) {
     const RobotObservation& o = out_.tags.robots[i];

@@ -4,13 +4,13 @@
 // the same way, and it never sees a simulator's truth. Per frame:
 //   1. The frame is checked (not empty, the calibration's size, 8 or 16 bits, grey or colour).
 //   2. Every robot that is not lost has its tag predicted to the frame's time and searched at full
-//      resolution in a window around it (regions_of_interest.hpp). The whole frame, with the
-//      detector's own decimation, is swept once every roi.full_frame_every frames, one band per
-//      frame, and searched at once whenever such a robot was missed; the first frame is searched
-//      whole at the windows' resolution. While a robot is lost, the whole frame at the windows'
-//      resolution is also swept once every roi.lost_search_every frames: a lost robot stands still
-//      (its command is zero), so a small tag that decimation misses would be missed in every
-//      frame. All detections are merged with the windows'.
+//      resolution in a window around it (regions_of_interest.hpp); the window of a robot missed
+//      since it was last seen grows by twice its top speed times that time. The whole frame is
+//      searched only on the first frame (at the windows' resolution); otherwise it is swept, one
+//      band per frame, once every roi.full_frame_every frames with the detector's own decimation
+//      and, while a robot is lost, once every roi.lost_search_every frames at the windows'
+//      resolution: a lost robot stands still (its command is zero), so a small tag that
+//      decimation misses would be missed in every frame. No frame pays for a whole search.
 //   3. Detections become robot observations (tag_observations.hpp), which update the trackers;
 //      a robot not observed is predicted, and lost after tracker.lost_after.
 //   4. Obstacles: colour classes, the robots' bodies masked out at their estimates, blobs
@@ -80,7 +80,7 @@ struct RobotOutput {
 
 struct FrameOutput {
   double t = 0.0;          // s, capture time
-  bool whole_frame = false;        // searched whole (the first frame; a robot just missed)
+  bool whole_frame = false;        // searched whole (the first frame, or no regions of interest)
   std::vector<cv::Rect> windows;  // searched at full resolution
   std::vector<cv::Rect> bands;    // the sweeps' bands searched (periodic, then lost)
   std::vector<calibration::TagDetection> detections;
@@ -109,6 +109,7 @@ class Pipeline {
 
  private:
   void detect(const cv::Mat& gray, double t);
+  void observe(double t);
   void find_obstacles_in(const cv::Mat& bgr);
   void control_robots(double t, double dt);
 
