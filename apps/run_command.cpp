@@ -36,6 +36,7 @@
 #include "frame_sink.hpp"
 #include "video_arguments.hpp"
 #include "interrupt.hpp"
+#include "robot_commands.hpp"
 #include "smbc/calibration/camera_model.hpp"
 #include "smbc/core/atomic_file.hpp"
 #include "smbc/core/format.hpp"
@@ -118,7 +119,7 @@ class Run {
 
  private:
   void load();
-  std::vector<io::RobotCommand> commands(const vision::FrameOutput& out, const io::Frame& frame);
+  void open_sinks();
   std::string loop(FrameSink* overlay);
   std::vector<io::RobotCommand> zeros(double t, const std::string& status) const;
   void log_frame(const io::Frame& frame, const vision::FrameOutput& out, const std::vector<io::RobotCommand>& cmds,
@@ -130,6 +131,8 @@ class Run {
   sim::RobotsFile config_;
   vision::PipelineParams params_;
   std::vector<vision::PipelineRobot> robots_;
+  std::vector<io::SinkSpec> sink_specs_;
+  std::map<std::string, io::LineTemplate> templates_;  // by robot name
   std::unique_ptr<io::SinkSet> sinks_;
   std::shared_ptr<io::FrameSource> source_;  // shared with the capture thread (live)
   std::unique_ptr<vision::Pipeline> pipeline_;
@@ -160,13 +163,11 @@ void Run::load() {
   else if (!o_.video.empty()) params_.latency = 0.0;
   robots_ = pipeline_robots(config_.robots);
 
-  std::map<std::string, io::LineTemplate> templates;
   for (std::size_t i = 0; i < config_.robots.size(); ++i)
     if (config_.links[i])
-      templates[config_.robots[i].name] =
+      templates_[config_.robots[i].name] =
           io::read_line_template(config_.links[i], core::index_key("robots", i) + ".link", o_.config);
-  std::vector<io::SinkSpec> specs;
-  for (const auto& uri : o_.sends) specs.push_back(io::parse_sink(uri));
+  for (const auto& uri : o_.sends) sink_specs_.push_back(io::parse_sink(uri));
 
   const std::string arg = o_.video.empty() ? "--camera" : "--video";
   source_ = o_.video.empty() ? open_camera(o_.camera)
@@ -180,44 +181,20 @@ void Run::load() {
   pipeline_ = std::make_unique<vision::Pipeline>(*camera_, params_, robots_);
   overlay_ = std::make_unique<vision::Overlay>(*camera_, robots_, params_.sensor);
   tally_.assign(robots_.size(), {});
+}
 
+// After the output folder is made, so that a run refused for its --out leaves no sink's file
+// behind; a sink refused here (a CSV file that cannot be written, a serial path that is not a
+// terminal) takes the new folder with it.
+void Run::open_sinks() {
   sinks_ = std::make_unique<io::SinkSet>([](const std::string& line) { std::cerr << "smbc run: " << line << "\n"; });
-  for (const auto& spec : specs) sinks_->add(spec, templates);
+  for (const auto& spec : sink_specs_) sinks_->add(spec, templates_);
 }
 
 std::vector<io::RobotCommand> Run::zeros(double t, const std::string& status) const {
   std::vector<io::RobotCommand> z;
   for (const auto& r : robots_) z.push_back({r.name, r.tag.id, t, 0, 0, 0, 0, 0, 0, status});
   return z;
-}
-
-std::vector<io::RobotCommand> Run::commands(const vision::FrameOutput& out, const io::Frame& frame) {
-  std::vector<io::RobotCommand> cmds;
-  const bool stale = source_->live() && source_->now() - frame.t > o_.stale_after;
-  for (std::size_t i = 0; i < robots_.size(); ++i) {
-    const auto& r = out.robots[i];
-    const auto& cfg = robots_[i].config;
-    io::RobotCommand c{robots_[i].name, robots_[i].tag.id, frame.t, 0, 0, 0, 0, 0, 0,
-                       std::string(vision::to_string(r.status))};
-    if (r.status == vision::TrackStatus::Lost) {
-      // zero, status lost
-    } else if (r.control.trace.goal_reached) {
-      c.status = "at_goal";
-    } else if (stopped_) {
-      c.status = "stopped";
-    } else if (stale) {
-      c.status = "stale";
-    } else {
-      c.v_R = r.control.wheels.right;
-      c.v_L = r.control.wheels.left;
-      c.v = 0.5 * (c.v_R + c.v_L);
-      c.omega = (c.v_R - c.v_L) / cfg.axle_length;
-      c.wheel_R = c.v_R / cfg.wheel_radius;
-      c.wheel_L = c.v_L / cfg.wheel_radius;
-    }
-    cmds.push_back(c);
-  }
-  return cmds;
 }
 
 void Run::log_frame(const io::Frame& frame, const vision::FrameOutput& out, const std::vector<io::RobotCommand>& cmds,
@@ -301,7 +278,8 @@ std::string Run::loop(FrameSink* overlay) {
       if (wait > 0) std::this_thread::sleep_for(std::chrono::duration<double>(wait));
     }
     const vision::FrameOutput& out = pipeline_->process(frame.image, frame.t);
-    const auto cmds = commands(out, frame);
+    const bool stale = source_->live() && source_->now() - frame.t > o_.stale_after;
+    const auto cmds = robot_commands(out, robots_, frame.t, stopped_, stale);
     sinks_->send(cmds);
     // From capture (live: the grab; a file: the frame's decoding) to the commands sent.
     const double latency_ms = 1000.0 * (live ? source_->now() - frame.t : io::steady_seconds() - arrival);
@@ -323,7 +301,14 @@ std::string Run::loop(FrameSink* overlay) {
 void Run::run() {
   load();
   const fs::path dir = o_.out;
+  const bool existed = fs::exists(dir);
   core::make_output_dir(dir);
+  try {
+    open_sinks();
+  } catch (...) {
+    if (!existed) fs::remove(dir);  // still empty
+    throw;
+  }
   core::AtomicFile log(dir / "log.csv"), summary(dir / "summary.json");
   const auto& k = camera_->intrinsics();
   std::optional<FrameSink> overlay;

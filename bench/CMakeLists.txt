@@ -6,3 +6,5 @@ target_compile_definitions(smbc_bench PRIVATE SMBC_SOURCE_DIR="${PROJECT_SOURCE_
 # The `smbc run` frame-to-command latency and overload (not Google Benchmark). Run: build/release/bench/smbc_run_latency_bench
 add_executable(smbc_run_latency_bench run_latency_bench.cpp)
 target_link_libraries(smbc_run_latency_bench PRIVATE smbc::vision smbc::io smbc::sim smbc_warnings)
+# It times the commands as smbc run makes them: apps/robot_commands.hpp (header-only).
+target_include_directories(smbc_run_latency_bench PRIVATE ${PROJECT_SOURCE_DIR})

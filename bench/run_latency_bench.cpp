@@ -48,6 +48,7 @@
 #include "smbc/io/frame_source.hpp"
 #include "smbc/io/receivers.hpp"
 #include "smbc/io/sinks.hpp"
+#include "apps/robot_commands.hpp"
 #include "bench_scene.hpp"
 #include "smbc/sim/renderer.hpp"
 #include "smbc/sim/scenario.hpp"
@@ -110,31 +111,6 @@ vision::PipelineParams params_for(bool follow, double nominal_dt) {
   return p;
 }
 
-// As apps/run_command.cpp's Run::commands (not stopped by the window).
-std::vector<io::RobotCommand> commands(const vision::FrameOutput& out, const std::vector<vision::PipelineRobot>& robots,
-                                       double t, bool stale) {
-  std::vector<io::RobotCommand> cmds;
-  for (std::size_t i = 0; i < robots.size(); ++i) {
-    const auto& r = out.robots[i];
-    const auto& cfg = robots[i].config;
-    io::RobotCommand c{robots[i].name, robots[i].tag.id, t, 0, 0, 0, 0, 0, 0, std::string(vision::to_string(r.status))};
-    if (r.status == vision::TrackStatus::Lost) {
-    } else if (r.control.trace.goal_reached) {
-      c.status = "at_goal";
-    } else if (stale) {
-      c.status = "stale";
-    } else {
-      c.v_R = r.control.wheels.right;
-      c.v_L = r.control.wheels.left;
-      c.v = 0.5 * (c.v_R + c.v_L);
-      c.omega = (c.v_R - c.v_L) / cfg.axle_length;
-      c.wheel_R = c.v_R / cfg.wheel_radius;
-      c.wheel_L = c.v_L / cfg.wheel_radius;
-    }
-    cmds.push_back(c);
-  }
-  return cmds;
-}
 
 // The UDP link of `smbc run --send udp://127.0.0.1:PORT`, with its receiver in this process.
 struct Link {
@@ -194,7 +170,7 @@ void latency(int rounds) {
     c.link = std::make_unique<Link>();
     for (; c.k < 3; ++c.k) {  // past the first whole frames, as vision_bench.cpp
       const auto& out = c.pipeline->process(c.frames[c.k % kLap], c.k * kDt);
-      c.link->send(commands(out, c.s.robots, c.k * kDt, false));
+      c.link->send(apps::robot_commands(out, c.s.robots, c.k * kDt, false, false));
       c.link->drain();
     }
   }
@@ -208,7 +184,7 @@ void latency(int rounds) {
         const auto t0 = Clock::now();
         const vision::FrameOutput& out = c.pipeline->process(frame, t);
         const auto t1 = Clock::now();
-        c.link->send(commands(out, c.s.robots, t, false));
+        c.link->send(apps::robot_commands(out, c.s.robots, t, false, false));
         const double total = ms_since(t0);
         const double process = std::chrono::duration<double, std::milli>(t1 - t0).count();
         c.link->drain();
@@ -299,7 +275,7 @@ void overload(double seconds, int robots) {
       if (k == kWarm) t0 = Clock::now();
       const auto t1 = Clock::now();
       const auto& out = pipeline.process(frames[k % frames.size()], k * kDt);
-      link.send(commands(out, s.robots, k * kDt, false));
+      link.send(apps::robot_commands(out, s.robots, k * kDt, false, false));
       if (k >= kWarm) (out.whole_frame ? alone_whole : alone_windows).push_back(ms_since(t1));
       link.drain();
     }
@@ -342,7 +318,7 @@ void overload(double seconds, int robots) {
     }
     const double taken = source.now();
     const vision::FrameOutput& out = pipeline.process(frame.image, frame.t);
-    link.send(commands(out, s.robots, frame.t, source.now() - frame.t > 0.25));
+    link.send(apps::robot_commands(out, s.robots, frame.t, false, source.now() - frame.t > 0.25));
     const double sent = source.now();
     const double latency_ms = 1000.0 * (sent - frame.t);
     link.drain();

@@ -438,6 +438,8 @@ TEST(RunErrors, BadInputGivesOneLineAndExit2) {
       {sample_args(out) + " --send tcp://x:1", "--send"},
       {sample_args(out) + " --goal nobody:1,2", "--goal: no robot named 'nobody'"},
       {sample_args(out) + " --goal agent:1", "--goal: expected NAME:x,y"},
+      {sample_args(out) + " --send " + quote("csv:" + (tmp.path() / "none/commands.csv").string()), "--send"},
+      {sample_args(out) + " --send " + quote("serial://" + empty.string()), "no robot has a line template"},
   };
   for (const auto& c : cases) {
     const auto r = test::run(c.args);
@@ -446,6 +448,12 @@ TEST(RunErrors, BadInputGivesOneLineAndExit2) {
     EXPECT_NE(r.err.find(c.says), std::string::npos) << r.err;
     EXPECT_FALSE(fs::exists(out)) << c.args;
   }
+  // --out cannot be made (it is a file): no sink has written anything either.
+  const fs::path csv = tmp.path() / "commands.csv";
+  const auto r = test::run(sample_args(empty) + " --send " + quote("csv:" + csv.string()));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("--out"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(csv));
 }
 
 }  // namespace

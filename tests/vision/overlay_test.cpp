@@ -9,8 +9,7 @@
 #include <numbers>
 
 #include "smbc/control/perception.hpp"
-#include "overhead_camera.hpp"
-#include "smbc/sim/renderer.hpp"
+#include "two_robot_table.hpp"
 
 using namespace smbc;
 using Eigen::Vector2d;
@@ -18,42 +17,10 @@ using Eigen::Vector3d;
 
 namespace {
 
-struct Scene {
-  calibration::CameraModel camera = test::overhead_camera();
-  sim::World world;
-  sim::Renderer renderer{camera, sim::RenderParams{}};
-  std::vector<sim::RobotState> robots;
-  std::vector<vision::PipelineRobot> config;
-
-  // Two robots 1 m apart, each with its own goal out of the other's sensor range (0.8 m), and
-  // a red box in front of the second.
-  explicit Scene(bool box = true) {
-    world.arena = {0.0, 0.0, 2.0, 2.0, true};
-    if (box) world.obstacles.push_back(sim::Box{{1.5, 1.5}, {0.2, 0.3}, 0.3});
-    const std::array<Vector2d, 2> goals{Vector2d(1.9, 1.0), Vector2d(0.2, 1.8)};
-    for (int i = 0; i < 2; ++i) {
-      sim::RobotState r;
-      r.pose = {0.5 + 1.0 * i, 0.6, 0.3 * i};
-      r.velocity = {0.2, 0.1 * i};
-      r.look.tag.id = 4 + i;
-      robots.push_back(r);
-      vision::PipelineRobot c;
-      c.name = "r" + std::to_string(i);
-      c.tag.id = r.look.tag.id;
-      c.tag.height = r.look.height;
-      c.goal = goals[static_cast<std::size_t>(i)];
-      config.push_back(c);
-    }
-  }
-  vision::PipelineParams params() const {
-    vision::PipelineParams p;
-    p.grid = {0.01, 0.0, 0.0, 2.0, 2.0};
-    return p;
-  }
-  cv::Mat frame(double t, std::uint64_t k) const { return renderer.render(world, t, robots, k); }
-  void advance(double dt) {
-    for (auto& r : robots) r.pose = control::integrate_pose(r.pose, r.velocity, dt);
-  }
+// Two robots 1 m apart, each with its own goal out of the other's sensor range (0.8 m), and a red
+// box in front of the second.
+struct Scene : test::TwoRobotTable {
+  explicit Scene(bool box = true) : TwoRobotTable(1.0, {Vector2d(1.9, 1.0), Vector2d(0.2, 1.8)}, box) {}
   Vector2d pixel(const Vector2d& floor, double z) const { return *camera.project({floor.x(), floor.y(), z}); }
 };
 
