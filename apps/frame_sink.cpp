@@ -4,7 +4,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
 #include <stdexcept>
-#include <unistd.h>
+#include "smbc/core/atomic_file.hpp"
 
 
 namespace smbc::apps {
@@ -13,7 +13,7 @@ namespace fs = std::filesystem;
 
 FrameSink::FrameSink(const fs::path& dir, const std::string& name, const std::string& format, double fps, cv::Size size)
     : format_(format) {
-  const std::string tag = ".tmp" + std::to_string(::getpid());
+  const std::string tag = core::temp_suffix();
   if (format == "mp4") {
     target_ = dir / (name + ".mp4");
     temp_ = dir / (name + tag + ".mp4");

@@ -9,7 +9,6 @@
 #include <opencv2/videoio.hpp>
 #include <regex>
 #include <sstream>
-#include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
 #include "arguments.hpp"
@@ -136,7 +135,7 @@ void run_synth(const SynthOptions& o) {
 
   // The camera file is written by the calibration module under a temporary name, and renamed with
   // the rest, so that a failure leaves no partial set.
-  const fs::path cam_tmp = dir / (".camera.tmp" + std::to_string(::getpid()) + ".yaml");
+  const fs::path cam_tmp = dir / (".camera" + core::temp_suffix() + ".yaml");
   calibration::save_camera_yaml(camera, cam_tmp);
   AtomicFile world(dir / "scenario.yaml");
   world.stream() << relocated_scenario(o.scenario, dir);

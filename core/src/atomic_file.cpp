@@ -1,5 +1,8 @@
 #include "smbc/core/atomic_file.hpp"
 
+#include <cerrno>
+#include <csignal>
+#include <regex>
 #include <stdexcept>
 #include <system_error>
 #include <unistd.h>
@@ -9,7 +12,7 @@
 namespace smbc::core {
 
 AtomicFile::AtomicFile(std::filesystem::path target)
-    : target_(std::move(target)), temp_(target_.string() + ".tmp" + std::to_string(::getpid())) {
+    : target_(std::move(target)), temp_(target_.string() + temp_suffix()) {
   out_.open(temp_, std::ios::binary | std::ios::trunc);
   if (!out_) fail_file(target_.string(), "cannot write");
 }
@@ -54,8 +57,28 @@ void write_file_atomically(const std::filesystem::path& file, const std::string&
   f.commit();
 }
 
+std::string temp_suffix() { return ".tmp" + std::to_string(::getpid()); }
+
+std::size_t remove_stale_temp_files(const std::filesystem::path& dir) {
+  static const std::regex kTemp(R"(.*\.tmp([0-9]{1,9})(\.[A-Za-z0-9]+)?)");
+  std::size_t removed = 0;
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
+    std::smatch m;
+    const std::string name = entry.path().filename().string();
+    if (!std::regex_match(name, m, kTemp)) continue;
+    const auto pid = static_cast<pid_t>(std::stol(m[1].str()));
+    // ESRCH: no such process. EPERM means it runs (as another user): kept.
+    if (pid == ::getpid() || ::kill(pid, 0) == 0 || errno != ESRCH) continue;
+    std::error_code rm;
+    if (std::filesystem::remove_all(entry.path(), rm) > 0 && !rm) ++removed;
+  }
+  return removed;
+}
+
 void make_output_dir(const std::filesystem::path& dir, const std::string& argument) {
   std::error_code ec;
+  if (std::filesystem::is_directory(dir, ec)) remove_stale_temp_files(dir);
   std::filesystem::create_directories(dir, ec);
   if (ec || !std::filesystem::is_directory(dir))
     fail_argument(argument,

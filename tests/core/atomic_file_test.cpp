@@ -2,9 +2,14 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
 #include <fstream>
 #include <random>
 #include <sstream>
+#include <vector>
 
 #include "smbc/core/input_error.hpp"
 
@@ -63,6 +68,28 @@ TEST_F(AtomicFileTest, OutputFolderErrorsNameTheArgument) {
   } catch (const InputError& e) {
     EXPECT_EQ(e.argument_name(), "--report");
   }
+}
+
+// What a run killed by SIGKILL leaves: temporary files and folders named by its PID. The next run
+// into the folder removes them; a live process's, and files that only look alike, stay.
+TEST_F(AtomicFileTest, TheNextRunRemovesTheTempFilesOfAKilledRun) {
+  // A PID that no longer runs: a child that has exited and been reaped.
+  const pid_t child = ::fork();
+  if (child == 0) ::_exit(0);
+  ::waitpid(child, nullptr, 0);
+  const std::string dead = std::to_string(child), alive = std::to_string(::getppid());
+  for (const std::string& name : std::vector<std::string>{"log.csv.tmp" + dead, "doors.tmp" + dead + ".mp4",
+                                                          "summary.json.tmp" + alive, "notes.tmp", "keep.txt",
+                                                          ".camera.tmp" + dead + ".yaml"})
+    std::ofstream(dir_ / name) << "x";
+  fs::create_directories(dir_ / ("frames.tmp" + dead));
+  std::ofstream(dir_ / ("frames.tmp" + dead) / "frame_000000.png") << "x";
+  make_output_dir(dir_);
+  std::vector<std::string> left;
+  for (const auto& e : fs::directory_iterator(dir_)) left.push_back(e.path().filename().string());
+  std::sort(left.begin(), left.end());
+  EXPECT_EQ(left, (std::vector<std::string>{"keep.txt", "notes.tmp", "summary.json.tmp" + alive}));
+  EXPECT_EQ(remove_stale_temp_files(dir_), 0u);
 }
 
 }  // namespace

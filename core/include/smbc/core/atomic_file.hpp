@@ -36,7 +36,17 @@ class AtomicFile {
 void write_file_atomically(const std::filesystem::path& file, const std::string& text);
 
 // Creates the folder (and parents), or throws an InputError naming the command-line argument
-// it came from.
+// it came from. In a folder that exists, the temporary files of killed runs are removed first
+// (remove_stale_temp_files).
 void make_output_dir(const std::filesystem::path& dir, const std::string& argument = "--out");
+
+// Removes the entries of `dir` (files or folders) named as this project names its temporary
+// outputs, NAME.tmpPID or NAME.tmpPID.EXT, whose process PID no longer runs: what a run killed by
+// SIGKILL (or a crash) left behind. Another run still writing there keeps its files. Returns the
+// number removed.
+std::size_t remove_stale_temp_files(const std::filesystem::path& dir);
+
+// The suffix of the temporary name of an output written by this process: ".tmpPID".
+std::string temp_suffix();
 
 }  // namespace smbc::core
