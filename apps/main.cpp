@@ -17,11 +17,27 @@ int main(int argc, char** argv) {
   app.footer(
       "Exit codes: 0 the command completed (whatever a run's outcome); 1 a runtime failure; 2 bad input\n"
       "(arguments or files): one line 'smbc: error: FILE: key 'KEY': PROBLEM' or 'smbc: error: --ARG: PROBLEM';\n"
-      "130 / 143: smbc run stopped by SIGINT / SIGTERM (its outputs written whole, marked interrupted).");
+      "130 / 143: run, sim, compare or synth stopped by SIGINT / SIGTERM (outputs written whole, marked\n"
+      "interrupted).");
   smbc::apps::add_sim_command(app);
   smbc::apps::add_synth_commands(app);
   smbc::apps::add_calibrate_command(app);
   smbc::apps::add_run_command(app);
+  // No word, or an unknown one, where the subcommand goes: name it, list them, point to --help.
+  if (argc < 2 || argv[1][0] != '-') {
+    std::string names;
+    bool known = false;
+    for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) {
+      names += (names.empty() ? "" : ", ") + sub->get_name();
+      known |= argc >= 2 && sub->get_name() == argv[1];
+    }
+    if (!known) {
+      std::cerr << "smbc: error: " << (argc < 2 ? std::string("a subcommand is required")
+                                                : "unknown subcommand '" + std::string(argv[1]) + "'")
+                << "; the subcommands are " << names << " (smbc --help, smbc SUBCOMMAND --help)\n";
+      return 2;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {

@@ -11,6 +11,7 @@
 
 #include "arguments.hpp"
 #include "camera_loop.hpp"
+#include "interrupt.hpp"
 #include "serve_loop.hpp"
 #include "smbc/core/angle.hpp"
 #include "smbc/core/atomic_file.hpp"
@@ -64,9 +65,11 @@ void run_sim(const SimOptions& o) {
     serve = o.serve;
     serve->fps = o.camera_params.fps;
   }
+  InterruptGuard guard;
   const sim::SimResult res =
       run_and_write(sc, o.out, o.camera ? std::optional<CameraLoopParams>(o.camera_params) : std::nullopt, serve);
   std::cout << run_line(sc, res, o.out);
+  if (const int sig = InterruptGuard::signal()) throw Interrupted(sig);
 }
 
 // The columns log.csv gains with the camera in the loop: the estimate the tick's command came from.
@@ -106,13 +109,19 @@ sim::SimResult run_and_write(const sim::Scenario& sc, const std::filesystem::pat
   sim::Simulation simulation(sc);
   if (loop) simulation.set_command_source([&](const sim::Simulation& s, auto& out) { (*loop)(s, out); });
   if (table) simulation.set_command_source([&](const sim::Simulation& s, auto& out) { (*table)(s, out); });
-  const sim::SimResult res = simulation.run([&](const sim::TickRecord& r) {
+  const auto on_tick = [&](const sim::TickRecord& r) {
     if (loop)
       sim::write_tick_row(csv, r, estimate_cells(loop->estimates()[r.robot]));
     else
       sim::write_tick_row(csv, r);
     paths[r.robot].push_back({r.pose.position(), r.trace.a});
-  });
+  };
+  // SIGINT or SIGTERM (with an InterruptGuard installed): the tick in progress ends the run, and
+  // its outputs are written as for any other end, marked interrupted.
+  while (!InterruptGuard::signal() && simulation.step(on_tick)) {
+  }
+  const sim::SimResult& res = simulation.result();
+  const bool interrupted = InterruptGuard::signal() != 0;
   for (std::size_t i = 0; i < sc.robots.size(); ++i)
     paths[i].push_back({simulation.robots()[i].pose().position(), 0.0});
 
@@ -122,6 +131,7 @@ sim::SimResult run_and_write(const sim::Scenario& sc, const std::filesystem::pat
   summary["seed"] = sc.seed;
   summary["dt_s"] = sc.dt;
   summary["end_time_s"] = res.end_time;
+  summary["interrupted"] = interrupted;
   summary["all_reached"] = res.all_reached();
   summary["any_collision"] = res.any_collision();
   if (loop) summary["camera"] = loop->summary();
@@ -143,7 +153,8 @@ sim::SimResult run_and_write(const sim::Scenario& sc, const std::filesystem::pat
   const std::string caption = sc.name + " | " + std::string(control::to_string(sc.controller.kind)) + " | " +
                               (res.all_reached() ? "reached" : "not reached") +
                               (res.any_collision() ? ", collision" : "") +
-                              " | t = " + std::to_string(res.end_time).substr(0, 5) + " s";
+                              " | t = " + std::to_string(res.end_time).substr(0, 5) + " s" +
+                              (interrupted ? " | interrupted" : "");
   const cv::Mat fig = sim::plot_trajectories(sc, paths, res.end_time, caption);
   std::vector<uchar> png;
   if (!cv::imencode(".png", fig, png)) throw std::runtime_error("cannot encode the trajectory figure");
@@ -159,8 +170,8 @@ std::string run_line(const sim::Scenario& sc, const sim::SimResult& res, const s
   std::ostringstream o;
   o << sc.name << " [" << control::to_string(sc.controller.kind)
     << "]: " << (res.all_reached() ? "all reached" : "not all reached")
-    << (res.any_collision() ? ", collision" : ", no collision") << ", t = " << res.end_time << " s -> " << dir.string()
-    << "\n";
+    << (res.any_collision() ? ", collision" : ", no collision") << ", t = " << res.end_time << " s"
+    << (InterruptGuard::signal() ? ", interrupted" : "") << " -> " << dir.string() << "\n";
   return o.str();
 }
 
@@ -192,6 +203,10 @@ void run_compare(const std::vector<std::string>& files, const std::string& out, 
   sim::SweepParams sweep_params;
   sweep_params.noise = noisy;
   const std::size_t runs_each = perturb ? sim::sweep_size(sweep_params) : 1;
+  // Single runs stop at SIGINT or SIGTERM: the run in progress is written, marked interrupted, the
+  // rest are "not run" in the table. A sweep (--perturb) writes no runs and is simply killed.
+  std::optional<InterruptGuard> guard;
+  if (!perturb) guard.emplace();
   std::ostringstream table;
   table << "| scenario |";
   for (auto k : kinds) table << " " << control::to_string(k) << " |";
@@ -212,13 +227,15 @@ void run_compare(const std::vector<std::string>& files, const std::string& out, 
           });
           done = before + runs_each;
           table << " " << sweep_cell(counts) << " |";
+        } else if (InterruptGuard::signal()) {
+          table << " not run |";
         } else {
           const auto dir = std::filesystem::path(out) / (sc.name + "-" + std::string(control::to_string(k)));
           const sim::SimResult res = run_and_write(sc, dir);
           progress.clear();
           std::cout << run_line(sc, res, dir) << std::flush;
           progress.update(++done);
-          table << " " << cell(res) << " |";
+          table << " " << (InterruptGuard::signal() ? std::string("interrupted") : cell(res)) << " |";
         }
       }
       table << "\n";
@@ -229,6 +246,7 @@ void run_compare(const std::vector<std::string>& files, const std::string& out, 
   md.stream() << table.str();
   md.commit();
   std::cout << table.str();
+  if (const int sig = InterruptGuard::signal()) throw Interrupted(sig);
 }
 
 }  // namespace

@@ -14,10 +14,12 @@
 #include "arguments.hpp"
 #include "camera_loop.hpp"
 #include "frame_sink.hpp"
+#include "interrupt.hpp"
 #include "video_arguments.hpp"
 #include "smbc/calibration/tag_family.hpp"
 #include "smbc/calibration/tag_page.hpp"
 #include "smbc/core/atomic_file.hpp"
+#include "smbc/core/format.hpp"
 #include "smbc/core/input_error.hpp"
 #include "smbc/core/progress.hpp"
 #include "smbc/sim/frame_clock.hpp"
@@ -88,6 +90,7 @@ void run_synth(const SynthOptions& o) {
 
   const fs::path dir(o.out);
   make_output_dir(dir);
+  InterruptGuard guard;
   const cv::Size image(camera.intrinsics().width, camera.intrinsics().height);
   FrameSink frames(dir, file_name_of(sc.name), o.format, o.fps, image);
   AtomicFile gt(dir / "groundtruth.csv");
@@ -129,8 +132,9 @@ void run_synth(const SynthOptions& o) {
       }
     };
     render_due();
-    // Ends when every robot has stopped, or at the duration.
-    while (simulation.step()) render_due();
+    // Ends when every robot has stopped, at the duration, or at SIGINT or SIGTERM after the tick in
+    // progress and its frames: the outputs are then written for the frames made.
+    while (!InterruptGuard::signal() && simulation.step()) render_due();
   }  // ~Progress clears its line before anything is printed
 
   // The camera file is written by the calibration module under a temporary name, and renamed with
@@ -164,7 +168,9 @@ void run_synth(const SynthOptions& o) {
   fs::rename(cam_tmp, dir / "camera.yaml");
   frames.commit();
   std::cout << sc.name << ": " << frame << " frames of " << image.width << "x" << image.height << " at " << o.fps
-            << " fps -> " << frames.target().string() << "\n";
+            << " fps" << (InterruptGuard::signal() ? ", interrupted at t = " + core::format_number(simulation.time()) + " s" : "")
+            << " -> " << frames.target().string() << "\n";
+  if (const int sig = InterruptGuard::signal()) throw Interrupted(sig);
 }
 
 struct TagsOptions {

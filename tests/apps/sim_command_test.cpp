@@ -9,6 +9,7 @@
 //      collision, and the summed potential field stalls in the trap.
 #include <gtest/gtest.h>
 
+#include "child_process.hpp"
 #include "test_support.hpp"
 #include <sys/wait.h>
 #include <unistd.h>
@@ -18,6 +19,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -29,6 +31,7 @@
 #include <random>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace {
@@ -435,8 +438,19 @@ TEST(SimCommand, OutUnderARegularFile) {
 }
 
 TEST(SimCommand, NoSubcommandOrUnknownOption) {
+  // No subcommand, or an unknown word: one line naming it, the subcommands and --help.
   const RunResult none = run("");
   EXPECT_EQ(none.exit_code, 2);
+  expect_one_error_line(none);
+  EXPECT_NE(none.err.find("a subcommand is required"), std::string::npos) << none.err;
+  const RunResult word = run("frobnicate");
+  EXPECT_EQ(word.exit_code, 2);
+  expect_one_error_line(word);
+  for (const char* says : {"unknown subcommand 'frobnicate'", "sim, compare, synth, tags, calibrate, run", "--help"})
+    EXPECT_NE(word.err.find(says), std::string::npos) << word.err;
+  const RunResult version = run("--version");
+  EXPECT_EQ(version.exit_code, 0);
+  EXPECT_EQ(version.out.rfind("smbc ", 0), 0u) << version.out;
   TempDir tmp;
   const RunResult unknown = run(sim_args("doors.yaml", tmp.path() / "out", "--frobnicate"));
   EXPECT_EQ(unknown.exit_code, 2);
@@ -562,6 +576,64 @@ std::string compare_args(const std::vector<std::string>& scenarios, const fs::pa
   std::string args = "compare";
   for (const auto& s : scenarios) args += " " + quote((kScenarios / s).string());
   return args + " --out " + quote(out.string()) + (extra.empty() ? "" : " " + extra);
+}
+
+// Waits (up to 30 s) until DIR holds a temporary output (NAME.tmpPID...): the command has
+// installed its handlers and is writing.
+bool wait_for_temp_output(const fs::path& dir) {
+  for (int i = 0; i < 3000; ++i) {
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(dir, ec))
+      if (e.path().filename().string().find(".tmp") != std::string::npos) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return false;
+}
+
+// SIGINT during a long run (the door scenario with the camera in the loop): the tick in progress
+// ends it, the outputs are written whole and marked interrupted, no temp file stays, exit 130.
+TEST(SimCommand, SigintWritesTheRunSoFarMarkedInterrupted) {
+  TempDir tmp;
+  const fs::path out = tmp.path() / "out";
+  fs::create_directories(out);
+  Child c = spawn(sim_args("doors.yaml", out, "--camera"), tmp.path() / "stdout.txt", tmp.path() / "stderr.txt");
+  ASSERT_TRUE(wait_for_temp_output(out)) << read_text(tmp.path() / "stderr.txt");
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  ::kill(c.pid(), SIGINT);
+  EXPECT_EQ(c.wait_exit(), 130) << read_text(tmp.path() / "stderr.txt");
+  EXPECT_EQ(join(entries(out)), "log.csv, summary.json, trajectory.png");
+  const auto summary = nlohmann::json::parse(read_text(out / "summary.json"));
+  EXPECT_TRUE(summary["interrupted"].get<bool>());
+  EXPECT_FALSE(summary["all_reached"].get<bool>());
+  const double end = summary["end_time_s"].get<double>();
+  EXPECT_GT(end, 0.0);
+  EXPECT_LT(end, 30.0);  // the robot needs 33 s
+  // The log ends at the last tick, every robot's row there.
+  const Table log = read_table(out / "log.csv");
+  ASSERT_FALSE(log.rows.empty());
+  EXPECT_NEAR(log.number(log.rows.size() - 1, "t"), end, 0.02 + 1e-9);
+  EXPECT_NE(read_text(tmp.path() / "stdout.txt").find("interrupted"), std::string::npos);
+}
+
+// SIGTERM during synth: the frames made so far and their ground truth, whole; exit 143.
+TEST(SynthCommand, SigtermWritesTheFramesSoFar) {
+  TempDir tmp;
+  const fs::path out = tmp.path() / "out";
+  fs::create_directories(out);
+  Child c = spawn("synth " + quote((kScenarios / "doors.yaml").string()) + " --format png --out " + quote(out.string()),
+                  tmp.path() / "stdout.txt", tmp.path() / "stderr.txt");
+  ASSERT_TRUE(wait_for_temp_output(out)) << read_text(tmp.path() / "stderr.txt");
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  ::kill(c.pid(), SIGTERM);
+  EXPECT_EQ(c.wait_exit(), 143) << read_text(tmp.path() / "stderr.txt");
+  EXPECT_EQ(join(entries(out)), "camera.yaml, frames, groundtruth.csv, robots.yaml, scenario.yaml");
+  const std::size_t frames = entries(out / "frames").size();
+  EXPECT_GT(frames, 0u);
+  const Csv gt = read_csv(out / "groundtruth.csv");
+  ASSERT_FALSE(gt.rows.empty());
+  EXPECT_EQ(gt.rows.back()[0] + 1, static_cast<double>(frames));  // one robot: one row per frame
+  EXPECT_EQ(gt.rows.size(), frames);
+  EXPECT_NE(read_text(tmp.path() / "stdout.txt").find("interrupted at t ="), std::string::npos);
 }
 
 TEST(CompareCommand, WritesTheTableAndOneRunFolderEach) {
