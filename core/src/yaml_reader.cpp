@@ -42,9 +42,9 @@ double as_number(const YAML::Node& n, const std::string& file, const std::string
   try {
     v = n.as<double>();
   } catch (const YAML::Exception&) {
-    fail_key(file, key, "must be a number, got '" + n.Scalar() + "'");
+    fail_key(file, key, "must be a number, got '" + quoted_value(n.Scalar()) + "'");
   }
-  if (!std::isfinite(v)) fail_key(file, key, "must be a finite number, got '" + n.Scalar() + "'");
+  if (!std::isfinite(v)) fail_key(file, key, "must be a finite number, got '" + quoted_value(n.Scalar()) + "'");
   return v;
 }
 
@@ -53,6 +53,16 @@ MapReader::MapReader(const YAML::Node& node, std::string path, std::string file)
   if (!node_.IsMap()) {
     if (path_.empty()) fail_file(file_, "must be a YAML map of keys");
     fail_key(file_, path_, "must be a map of keys");
+  }
+  // yaml-cpp keeps a repeated key and reads the first: refused, as are keys that are not names.
+  std::set<std::string> seen;
+  for (const auto& kv : node_) {
+    if (!kv.first.IsScalar()) {
+      if (path_.empty()) fail_file(file_, "a key is a map or a list, not a name");
+      fail_key(file_, path_, "a key is a map or a list, not a name");
+    }
+    const std::string& k = kv.first.Scalar();
+    if (!seen.insert(k).second) fail_key(file_, key_path(quoted_value(k).c_str()), "is given twice");
   }
 }
 
@@ -98,7 +108,7 @@ int MapReader::integer(const char* key, int fallback) {
   const YAML::Node n = optional_node(key);
   if (!n) return fallback;
   const double v = as_number(n, file_, key_path(key));
-  if (v != std::floor(v) || std::abs(v) > 2e9) fail(key, "must be an integer, got '" + n.Scalar() + "'");
+  if (v != std::floor(v) || std::abs(v) > 2e9) fail(key, "must be an integer, got '" + quoted_value(n.Scalar()) + "'");
   return static_cast<int>(v);
 }
 
@@ -109,7 +119,7 @@ bool MapReader::boolean(const char* key, bool fallback) {
     if (n.IsScalar()) return n.as<bool>();
   } catch (const YAML::Exception&) {
   }
-  fail(key, "must be true or false, got '" + (n.IsScalar() ? n.Scalar() : std::string("a collection")) + "'");
+  fail(key, "must be true or false, got '" + (n.IsScalar() ? quoted_value(n.Scalar()) : std::string("a collection")) + "'");
 }
 
 std::string MapReader::string(const char* key, const std::string& fallback) {
@@ -126,8 +136,8 @@ std::string MapReader::string(const char* key) {
 
 void MapReader::done() const {
   for (const auto& kv : node_) {
-    const std::string k = kv.first.as<std::string>();
-    if (!used_.count(k)) fail_key(file_, key_path(k.c_str()), "unknown key");
+    const std::string& k = kv.first.Scalar();
+    if (!used_.count(k)) fail_key(file_, key_path(quoted_value(k).c_str()), "unknown key");
   }
 }
 

@@ -414,8 +414,12 @@ Scenario load_scenario(const std::filesystem::path& path) {
   s.description = top.string("description", "");
   s.dt = top.positive("dt", s.dt);
   s.duration = top.positive("duration", s.duration);
-  s.seed = static_cast<std::uint64_t>(top.integer("seed", 1));
+  const int seed = top.integer("seed", 1);
+  if (seed < 0) top.fail("seed", "must not be negative, got " + std::to_string(seed));  // as --seed
+  s.seed = static_cast<std::uint64_t>(seed);
   if (s.dt > 0.5) top.fail("dt", "must be at most 0.5 s, got " + std::to_string(s.dt));
+  if (s.duration < s.dt)
+    top.fail("duration", "must be at least dt (" + core::format_number(s.dt) + " s), got " + core::format_number(s.duration));
   read_world(top, s.world, path.parent_path());
 
   if (YAML::Node c = top.optional_node("controller")) {

@@ -37,9 +37,10 @@ std::vector<Circle> Simulation::others(std::size_t self) const {
 
 bool Simulation::step(const std::function<void(const TickRecord&)>& on_tick) {
   const std::size_t n = plants_.size();
-  if (std::all_of(done_.begin(), done_.end(), [](bool d) { return d; }) || t_ >= scenario_.duration - 1e-9)
-    return false;
   const double dt = scenario_.dt;
+  // Only whole ticks, so that the run never ends after its duration.
+  if (std::all_of(done_.begin(), done_.end(), [](bool d) { return d; }) || t_ + dt > scenario_.duration + 1e-9)
+    return false;
   std::vector<control::WheelSpeeds> commands(n);
   if (source_) {
     sourced_.assign(n, {});
@@ -57,10 +58,11 @@ bool Simulation::step(const std::function<void(const TickRecord&)>& on_tick) {
     rec.clearance = world.clearance(truth.position()) - scenario_.robots[i].config.body_radius;
     RobotResult& res = result_.robots[i];
     res.min_clearance_m = std::min(res.min_clearance_m, rec.clearance);
-    if (!done_[i] && rec.clearance < 0.0) {
+    // Also a robot that has arrived: parked at its goal and then hit, it has collided.
+    if (!res.collided && rec.clearance < 0.0) {
       res.collided = true;
+      if (!done_[i]) res.time_s = t_;
       done_[i] = true;
-      res.time_s = t_;
     }
     if (!done_[i]) {
       if (source_) {
@@ -83,6 +85,11 @@ bool Simulation::step(const std::function<void(const TickRecord&)>& on_tick) {
     if (on_tick) on_tick(rec);
   }
   for (std::size_t i = 0; i < n; ++i) {
+    // A collided body stops dead: it does not brake into the obstacle at its wheels' limits.
+    if (result_.robots[i].collided) {
+      plants_[i].stop();
+      continue;
+    }
     const control::Vec2 before = plants_[i].pose().position();
     plants_[i].step(commands[i], dt, rngs_[i]);
     result_.robots[i].path_length_m += (plants_[i].pose().position() - before).norm();

@@ -117,6 +117,7 @@ double WorldSnapshot::clearance(Vec2 p) const {
     if (!(best > 0.0)) break;
     best = std::min(best, core::distance_to_occupied(grid, p, std::min(best, kGridSearchRadius)));
   }
+  if (!world_->grids.empty()) best = std::min(best, kGridSearchRadius);
   return best;
 }
 

@@ -43,3 +43,22 @@ TEST(MapReader, ErrorsNameFileKeyAndProblem) {
             "f.yaml: key 's.typo': unknown key");
   EXPECT_EQ(error_of([] { MapReader(YAML::Load("[1, 2]"), "s", "f.yaml"); }), "f.yaml: key 's': must be a map of keys");
 }
+
+// yaml-cpp reads the first of two equal keys and lets a map be a key: both refused, naming the
+// file and the key; a value's bytes are quoted printable and short, never raw.
+TEST(MapReader, RepeatedKeysKeysThatAreNotNamesAndRawBytesAreRefusedClearly) {
+  EXPECT_EQ(error_of([] { MapReader(YAML::Load("{dt: 0.02, duration: 9, dt: 0.5}"), "", "f.yaml"); }),
+            "f.yaml: key 'dt': is given twice");
+  EXPECT_EQ(error_of([] { MapReader(YAML::Load("{render: {a: 1, a: 2}}")["render"], "render", "f.yaml"); }),
+            "f.yaml: key 'render.a': is given twice");
+  EXPECT_EQ(error_of([] { MapReader(YAML::Load("{? {a: 1} : 2}"), "", "f.yaml"); }),
+            "f.yaml: a key is a map or a list, not a name");
+  EXPECT_EQ(error_of([] { MapReader(YAML::Load("{s: {? [1, 2] : 2}}")["s"], "s", "f.yaml"); }),
+            "f.yaml: key 's': a key is a map or a list, not a name");
+  const std::string bytes = "\"\\x01\\x1b[31mred\\x7f" + std::string(60, 'z') + "\"";
+  const std::string e = error_of([&] { MapReader(YAML::Load("{a: " + bytes + "}"), "", "f.yaml").number("a"); });
+  EXPECT_EQ(e.find('\x1b'), std::string::npos) << e;
+  EXPECT_NE(e.find("got '??[31mred?zzz"), std::string::npos) << e;
+  EXPECT_NE(e.find("...'"), std::string::npos) << e;
+  EXPECT_LT(e.size(), 120u) << e;
+}

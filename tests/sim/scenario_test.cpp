@@ -594,6 +594,14 @@ TEST(ScenarioErrors, OutOfRange) {
                                                "obstacles: [{type: polygon, points: [[2, 2], [3, 2], [2.5]]}]\n" +
                                                kOneRobot);
   expect_config_error(f9, {"'obstacles[0].points[2]'", "[x, y]"});
+  // As --seed: not negative. A duration shorter than one tick would run nothing.
+  const fs::path f10 = tmp.write("s10.yaml", std::string(kArena) + "seed: -1\n" + kOneRobot);
+  expect_config_error(f10, {"'seed'", "must not be negative"});
+  const fs::path f11 = tmp.write("s11.yaml", std::string(kArena) + "dt: 0.1\nduration: 0.05\n" + kOneRobot);
+  expect_config_error(f11, {"'duration'", "at least dt"});
+  // yaml-cpp would read the first dt and drop the second.
+  const fs::path f12 = tmp.write("s12.yaml", std::string(kArena) + "dt: 0.02\ndt: 0.1\n" + kOneRobot);
+  expect_config_error(f12, {"'dt'", "given twice"});
 }
 
 TEST(ScenarioErrors, InvalidYamlSyntax) {

@@ -48,6 +48,57 @@ TEST(Simulation, WallAheadWithoutAvoidanceIsACollision) {
   EXPECT_LT(r.end_time, s.duration);  // the run ends when no robot is left moving
 }
 
+TEST(Simulation, ACollidedRobotStopsDeadWhereItTouched) {
+  // At full speed into the wall (no sensing): the body does not brake on into the wall at its
+  // acceleration limit; it stays where the overlap was found.
+  Scenario s = base();
+  s.world.obstacles.push_back(Box{{2.0, 2.0}, {0.1, 3.0}, 0.0});
+  s.sensor.max_range = 1e-3;
+  Simulation sim(s);
+  double x_at_contact = 0.0;
+  bool touched = false;
+  sim.run([&](const TickRecord& rec) {
+    if (!touched && rec.clearance < 0.0) {
+      touched = true;
+      x_at_contact = rec.pose.x;
+    }
+  });
+  ASSERT_TRUE(touched);
+  EXPECT_EQ(sim.robots()[0].pose().x, x_at_contact);
+  EXPECT_EQ(sim.robots()[0].wheels().right, 0.0);
+  // Overlap at most one tick's travel at 0.4 m/s: 8 mm.
+  EXPECT_GT(sim.result().robots[0].min_clearance_m, -0.0081);
+}
+
+TEST(Simulation, ARobotHitWhereItParkedAtItsGoalHasCollided) {
+  // Robot a parks at (2, 2); robot b, blind, drives through that point.
+  Scenario s = base();
+  s.sensor.max_range = 1e-3;
+  s.robots[0].start = {1.9, 2.0, 0.0};
+  s.robots[0].goal = {2.0, 2.0};
+  RobotSpec b = s.robots[0];
+  b.start = {0.4, 2.0, 0.0};
+  b.goal = {3.5, 2.0};
+  s.robots.push_back(b);
+  const SimResult r = Simulation(s).run();
+  EXPECT_TRUE(r.robots[0].reached);
+  EXPECT_TRUE(r.robots[0].collided);
+  EXPECT_LT(r.robots[0].time_s, 3.0);  // the time it arrived, not the time it was hit
+  EXPECT_TRUE(r.robots[1].collided);
+}
+
+TEST(Simulation, TheRunNeverEndsAfterItsDuration) {
+  // 0.05 s is not a multiple of dt (0.02 s): ticks at 0 and 0.02 s, the run ends at 0.04 s.
+  Scenario s = base();
+  s.duration = 0.05;
+  Simulation sim(s);
+  int ticks = 0;
+  const SimResult r = sim.run([&](const TickRecord&) { ++ticks; });
+  EXPECT_EQ(ticks, 2);
+  EXPECT_LE(r.end_time, s.duration);
+  EXPECT_NEAR(r.end_time, 0.04, 1e-12);
+}
+
 TEST(Simulation, RobotsAreObstaclesToEachOther) {
   // Two robots swap places along one line: each must see the other and pass it.
   Scenario s = base();

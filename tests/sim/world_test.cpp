@@ -90,9 +90,10 @@ TEST(World, Grids) {
   // Clearance: the cell is 0.3 m away, nearer than the wall below (0.35 m).
   EXPECT_NEAR(clearance(w, 0.0, {2.2, 0.35}), 0.3, 1e-12);
   EXPECT_EQ(clearance(w, 0.0, {2.55, 0.35}), 0.0);
-  // Farther than kGridSearchRadius, with no walls: nothing.
+  // Farther than kGridSearchRadius, with no walls: the radius, a lower bound (not infinity, which
+  // a summary could not write as a number).
   w.arena.walls = false;
-  EXPECT_TRUE(std::isinf(clearance(w, 0.0, {-1.0, 0.35})));
+  EXPECT_EQ(clearance(w, 0.0, {-1.0, 0.35}), kGridSearchRadius);
   EXPECT_NEAR(clearance(w, 0.0, {1.0, 0.35}), 1.5, 1e-12);
 }
 

@@ -22,6 +22,9 @@ class DiffDrive {
   // Applies the command for dt and returns the wheel speeds that were really applied.
   control::WheelSpeeds step(const control::WheelSpeeds& command, double dt, std::mt19937_64& rng);
 
+  // Stands still at once (a collision): the wheels at zero, the pose kept.
+  void stop() { wheels_ = {}; }
+
   const control::Pose2& pose() const { return pose_; }
   const control::WheelSpeeds& wheels() const { return wheels_; }
   control::BodyVelocity velocity() const { return control::body_velocity(wheels_, robot_.axle_length); }

@@ -4,8 +4,10 @@
 //      With a command source (set_command_source), steps 1-2 are the source's: the app plugs in
 //      the vision pipeline on rendered frames (camera in the loop) without sim linking vision.
 //   3. Act: every plant integrates its command over dt (all robots move together).
-//   4. Judge: a robot whose body touches an obstacle has collided and stops; one within the goal
-//      tolerance has arrived and stops; the run ends when all have stopped or at the duration.
+//   4. Judge: a robot whose body touches an obstacle has collided and stops dead (a robot that has
+//      arrived too, when it is hit where it stands); one whose controller says it has reached its
+//      goal has arrived and stops; the run ends when all have stopped, or at the last whole tick
+//      within the duration.
 #pragma once
 
 #include <functional>

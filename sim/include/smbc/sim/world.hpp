@@ -8,7 +8,7 @@
 //      exactly only when the ray meets its bounds nearer than the best hit so far.
 //   3. Clearance: the smallest signed distance over the walls and the shapes (a shape is tested
 //      only when its bounds are nearer than the best so far), then the grids, searched only as
-//      far as that best distance (and kGridSearchRadius at most).
+//      far as that best distance (and kGridSearchRadius at most, which caps the clearance).
 #pragma once
 
 #include <optional>
@@ -40,8 +40,8 @@ struct World {
   calibration::FloorTags floor_tags;            // drawn flat on the floor; not obstacles
 };
 
-// Grid cells farther than this from a point do not count for clearance (m): a clearance above
-// it may ignore grid cells.
+// Grid cells are searched this far from a point for clearance (m): in a world with a grid, a
+// clearance above it is reported as this (a lower bound).
 inline constexpr double kGridSearchRadius = 2.0;
 
 // Throws std::invalid_argument naming the field (arena extents finite with xmin < xmax and
@@ -78,8 +78,8 @@ std::optional<double> cast_ray(const World& world, double t, Vec2 origin, double
 
 // Distance (m) from p to the nearest obstacle surface, walls included; negative when p is
 // inside a shape or outside a walled arena. Inside an occupied grid cell it is 0 (grids give
-// no depth). +infinity when there is nothing at all (no walls, no shapes, no grid cell within
-// kGridSearchRadius).
+// no depth). In a world with a grid map at most kGridSearchRadius (nothing nearer: at least that
+// far); +infinity only when there is nothing at all (no walls, no shapes, no grid).
 double clearance(const World& world, double t, Vec2 p, std::span<const Circle> extra = {});
 
 }  // namespace smbc::sim
