@@ -302,6 +302,8 @@ void Run::run() {
   load();
   const fs::path dir = o_.out;
   const bool existed = fs::exists(dir);
+  core::check_output_targets(dir, o_.no_overlay ? std::vector<std::string>{"log.csv", "summary.json"}
+                                                : std::vector<std::string>{"log.csv", "summary.json", "overlay.mp4"});
   core::make_output_dir(dir);
   try {
     open_sinks();

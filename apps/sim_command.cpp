@@ -101,6 +101,7 @@ sim::SimResult run_and_write(const sim::Scenario& sc, const std::filesystem::pat
   if (loop || table)
     if (const auto problem = sim::camera_coverage_problem(sc, loop ? loop->camera() : table->camera()))
       std::cerr << "smbc: warning: " << sc.source << ": " << *problem << "; a robot out of view is lost and stops\n";
+  core::check_output_targets(dir, {"log.csv", "summary.json", "trajectory.png"});
   make_output_dir(dir);
   AtomicFile log(dir / "log.csv");
   std::ostream& csv = log.stream();

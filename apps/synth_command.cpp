@@ -1,5 +1,6 @@
 #include "synth_command.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -89,6 +90,7 @@ void run_synth(const SynthOptions& o) {
               << "; groundtruth.csv's visible column says which tags are in view\n";
 
   const fs::path dir(o.out);
+  core::check_output_targets(dir, {"groundtruth.csv", "scenario.yaml", "robots.yaml", "camera.yaml"});
   make_output_dir(dir);
   InterruptGuard guard;
   const cv::Size image(camera.intrinsics().width, camera.intrinsics().height);
@@ -137,10 +139,8 @@ void run_synth(const SynthOptions& o) {
     while (!InterruptGuard::signal() && simulation.step()) render_due();
   }  // ~Progress clears its line before anything is printed
 
-  // The camera file is written by the calibration module under a temporary name, and renamed with
-  // the rest, so that a failure leaves no partial set.
-  const fs::path cam_tmp = dir / (".camera" + core::temp_suffix() + ".yaml");
-  calibration::save_camera_yaml(camera, cam_tmp);
+  AtomicFile camera_file(dir / "camera.yaml");
+  camera_file.stream() << calibration::calibration_yaml_text({camera.intrinsics(), camera.camera_from_world()});
   AtomicFile world(dir / "scenario.yaml");
   world.stream() << relocated_scenario(o.scenario, dir);
   AtomicFile robots(dir / "robots.yaml");
@@ -159,13 +159,7 @@ void run_synth(const SynthOptions& o) {
     } catch (const core::InputError&) {
     }
   robots.stream() << sim::robots_yaml(sc, vision);
-  try {
-    AtomicFile::commit_all({&gt, &world, &robots});
-  } catch (...) {
-    fs::remove(cam_tmp);
-    throw;
-  }
-  fs::rename(cam_tmp, dir / "camera.yaml");
+  AtomicFile::commit_all({&gt, &world, &robots, &camera_file});
   frames.commit();
   std::cout << sc.name << ": " << frame << " frames of " << image.width << "x" << image.height << " at " << o.fps
             << " fps" << (InterruptGuard::signal() ? ", interrupted at t = " + core::format_number(simulation.time()) + " s" : "")
@@ -204,6 +198,10 @@ std::vector<int> parse_ids(const std::string& s, std::string& problem) {
     }
   }
   if (ids.empty()) problem = "no ids given";
+  std::vector<int> sorted = ids;
+  std::sort(sorted.begin(), sorted.end());
+  if (const auto twice = std::adjacent_find(sorted.begin(), sorted.end()); twice != sorted.end())
+    problem = "id " + std::to_string(*twice) + " is given twice";
   return ids;
 }
 
@@ -222,19 +220,27 @@ void run_tags(const TagsOptions& o) {
     if (id >= codes)
       core::fail_argument("--ids",
                           o.family + " has ids 0.." + std::to_string(codes - 1) + ", got " + std::to_string(id));
+  std::vector<std::string> names;
+  for (int id : ids) {
+    std::ostringstream name;
+    name << o.family << "_" << std::setw(5) << std::setfill('0') << id << ".png";
+    names.push_back(name.str());
+  }
+  core::check_output_targets(o.out, names);
   make_output_dir(o.out);
   std::vector<std::unique_ptr<AtomicFile>> files;
-  for (int id : ids) {
+  for (std::size_t i = 0; i < ids.size(); ++i) {
+    const int id = ids[i];
     const cv::Mat page = calibration::tag_page({o.family, id, o.size_mm, o.dpi});
     std::vector<uchar> png;
     if (!cv::imencode(".png", page, png))
       throw std::runtime_error("cannot encode the page of tag " + std::to_string(id));
-    std::ostringstream name;
-    name << o.family << "_" << std::setw(5) << std::setfill('0') << id << ".png";
-    files.push_back(std::make_unique<AtomicFile>(fs::path(o.out) / name.str()));
+    files.push_back(std::make_unique<AtomicFile>(fs::path(o.out) / names[i]));
     files.back()->stream().write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
   }
-  for (auto& f : files) f->commit();
+  std::vector<AtomicFile*> all;
+  for (auto& f : files) all.push_back(f.get());
+  AtomicFile::commit_all(all);
   std::cout << ids.size() << " " << o.family << " tags of " << o.size_mm << " mm at " << o.dpi << " dpi -> " << o.out
             << "\n";
 }

@@ -208,6 +208,10 @@ void save_camera_yaml(const CameraModel& camera, const fs::path& file, double av
 }
 
 void save_calibration_yaml(const CalibrationFile& c, const fs::path& file) {
+  core::write_file_atomically(file, calibration_yaml_text(c));
+}
+
+std::string calibration_yaml_text(const CalibrationFile& c) {
   const Intrinsics& k = c.intrinsics;
   validate(k);
   const double avg_reprojection_error = c.avg_reprojection_error;
@@ -240,9 +244,9 @@ void save_calibration_yaml(const CalibrationFile& c, const fs::path& file) {
     }
     text = out.releaseAndGetString();
   } catch (const cv::Exception& e) {
-    fail_file(file, "cannot write calibration file: " + e.err);
+    throw std::runtime_error("cannot write a calibration file: " + e.err);
   }
-  core::write_file_atomically(file, text);
+  return text;
 }
 
 // ---- ROS camera_info -------------------------------------------------------------------------

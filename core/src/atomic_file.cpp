@@ -41,6 +41,10 @@ void AtomicFile::check_target() const {
 void AtomicFile::commit() { commit_all({this}); }
 
 void AtomicFile::commit_all(std::initializer_list<AtomicFile*> files) {
+  commit_all(std::vector<AtomicFile*>(files));
+}
+
+void AtomicFile::commit_all(const std::vector<AtomicFile*>& files) {
   for (AtomicFile* f : files) {
     f->close_and_check();
     f->check_target();
@@ -55,6 +59,16 @@ void write_file_atomically(const std::filesystem::path& file, const std::string&
   AtomicFile f(file);
   f.stream() << text;
   f.commit();
+}
+
+void check_output_targets(const std::filesystem::path& dir, const std::vector<std::string>& names,
+                          const std::string& argument) {
+  for (const auto& name : names) {
+    const std::filesystem::path p = dir / name;
+    std::error_code ec;
+    if (std::filesystem::exists(p, ec) && !std::filesystem::is_regular_file(p, ec))
+      fail_argument(argument, "'" + p.string() + "' is in the way: it is not a regular file, so it cannot be replaced");
+  }
 }
 
 std::string temp_suffix() { return ".tmp" + std::to_string(::getpid()); }

@@ -484,8 +484,10 @@ TEST_P(FailedWrite, LeavesNoOutputsAndNoTemporaryFiles) {
   const fs::path out = tmp.path() / "out";
   fs::create_directories(out / blocked);  // a folder where this output file goes
   const RunResult r = run(sim_args("stationary.yaml", out));
-  EXPECT_EQ(r.exit_code, 1) << "a write failure is a runtime failure; stderr: " << r.err;
+  // Found before the run (a target that cannot be replaced is a bad --out): exit 2.
+  EXPECT_EQ(r.exit_code, 2) << r.err;
   expect_one_error_line(r);
+  EXPECT_NE(r.err.find("--out: '" + (out / blocked).string() + "' is in the way"), std::string::npos) << r.err;
   for (const char* f : {"log.csv", "summary.json", "trajectory.png"}) {
     if (blocked == f) {
       EXPECT_TRUE(fs::is_directory(out / f));  // untouched
@@ -613,6 +615,24 @@ TEST(SimCommand, SigintWritesTheRunSoFarMarkedInterrupted) {
   ASSERT_FALSE(log.rows.empty());
   EXPECT_NEAR(log.number(log.rows.size() - 1, "t"), end, 0.02 + 1e-9);
   EXPECT_NE(read_text(tmp.path() / "stdout.txt").find("interrupted"), std::string::npos);
+}
+
+// A folder where an output file goes, and repeated tag ids: exit 2 before any work, nothing written.
+TEST(SynthCommand, TargetsInTheWayAndRepeatedIdsAreRefusedBeforeAnyWork) {
+  TempDir tmp;
+  const fs::path out = tmp.path() / "out";
+  fs::create_directories(out / "camera.yaml");
+  const RunResult r = run("synth " + quote((kScenarios / "stationary.yaml").string()) + " --duration 0.1 --out " +
+                          quote(out.string()));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  expect_one_error_line(r);
+  EXPECT_NE(r.err.find("camera.yaml' is in the way"), std::string::npos) << r.err;
+  EXPECT_EQ(join(entries(out)), "camera.yaml");
+  const RunResult ids = run("tags --ids 0-3,2-5 --out " + quote((tmp.path() / "tags").string()));
+  EXPECT_EQ(ids.exit_code, 2) << ids.err;
+  expect_one_error_line(ids);
+  EXPECT_NE(ids.err.find("--ids: id 2 is given twice"), std::string::npos) << ids.err;
+  EXPECT_FALSE(fs::exists(tmp.path() / "tags"));
 }
 
 // SIGTERM during synth: the frames made so far and their ground truth, whole; exit 143.

@@ -115,6 +115,8 @@ CalibrationFile load_calibration_yaml(const std::filesystem::path& file);
 void save_calibration_yaml(const CalibrationFile& calibration, const std::filesystem::path& file);
 void save_camera_yaml(const CameraModel& camera, const std::filesystem::path& file,
                       double avg_reprojection_error = -1.0);  // < 0: not written
+// The text of such a file, for a caller that writes it with other files as one set.
+std::string calibration_yaml_text(const CalibrationFile& calibration);
 
 // ROS camera_info YAML (image_width, image_height, camera_name, camera_matrix, distortion_model,
 // distortion_coefficients, rectification_matrix, projection_matrix): intrinsics only.

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <initializer_list>
 #include <string>
+#include <vector>
 
 namespace smbc::core {
 
@@ -22,6 +23,7 @@ class AtomicFile {
   // Commits a set of files together: all are closed and checked, and every target is checked to
   // be replaceable, before the first is renamed; so a failure leaves none of them behind.
   static void commit_all(std::initializer_list<AtomicFile*> files);
+  static void commit_all(const std::vector<AtomicFile*>& files);
 
  private:
   std::filesystem::path target_, temp_;
@@ -39,6 +41,11 @@ void write_file_atomically(const std::filesystem::path& file, const std::string&
 // it came from. In a folder that exists, the temporary files of killed runs are removed first
 // (remove_stale_temp_files).
 void make_output_dir(const std::filesystem::path& dir, const std::string& argument = "--out");
+
+// Before any work: each of `names` in `dir` is absent or a regular file that a commit can
+// replace, else an InputError naming the argument ("--out: 'out/camera.yaml' is a folder, ...").
+void check_output_targets(const std::filesystem::path& dir, const std::vector<std::string>& names,
+                          const std::string& argument = "--out");
 
 // Removes the entries of `dir` (files or folders) named as this project names its temporary
 // outputs, NAME.tmpPID or NAME.tmpPID.EXT, whose process PID no longer runs: what a run killed by
