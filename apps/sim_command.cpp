@@ -1,5 +1,6 @@
 #include "sim_command.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <iomanip>
@@ -201,6 +202,15 @@ void run_compare(const std::vector<std::string>& files, const std::string& out, 
                          control::ControllerKind::PotentialField};
   std::vector<sim::Scenario> scenarios;
   for (const auto& f : files) scenarios.push_back(sim::load_scenario(f));  // all valid before any run
+  // Run folders from the names, kept inside --out and unique: a second "doors" is "doors-2".
+  std::vector<std::string> folders;
+  for (const auto& sc : scenarios) {
+    const std::string stem = core::file_name_of(sc.name);
+    std::string name = stem;
+    for (int k = 2; std::find(folders.begin(), folders.end(), name) != folders.end(); ++k)
+      name = stem + "-" + std::to_string(k);
+    folders.push_back(name);
+  }
   sim::SweepParams sweep_params;
   sweep_params.noise = noisy;
   const std::size_t runs_each = perturb ? sim::sweep_size(sweep_params) : 1;
@@ -216,7 +226,8 @@ void run_compare(const std::vector<std::string>& files, const std::string& out, 
     core::Progress progress("compare", scenarios.size() * kinds.size() * runs_each, "runs");
     std::size_t done = 0;
     progress.update(done);
-    for (const auto& base : scenarios) {
+    for (std::size_t s = 0; s < scenarios.size(); ++s) {
+      const sim::Scenario& base = scenarios[s];
       table << "| " << base.name << " |";
       for (auto k : kinds) {
         sim::Scenario sc = base;
@@ -231,7 +242,7 @@ void run_compare(const std::vector<std::string>& files, const std::string& out, 
         } else if (InterruptGuard::signal()) {
           table << " not run |";
         } else {
-          const auto dir = std::filesystem::path(out) / (sc.name + "-" + std::string(control::to_string(k)));
+          const auto dir = std::filesystem::path(out) / (folders[s] + "-" + std::string(control::to_string(k)));
           const sim::SimResult res = run_and_write(sc, dir);
           progress.clear();
           std::cout << run_line(sc, res, dir) << std::flush;

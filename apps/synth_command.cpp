@@ -48,16 +48,6 @@ struct SynthOptions {
   double duration = 0.0;
 };
 
-// A scenario name as a file name inside the output folder: letters, digits, '-', '_' and inner
-// dots only ("../x" becomes "___x").
-std::string file_name_of(const std::string& name) {
-  std::string f;
-  for (char c : name) f += (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.') ? c : '_';
-  if (f.empty()) f = "frames";
-  if (f.front() == '.') f.front() = '_';
-  return f;
-}
-
 // The scenario file again, with the files it names (maps, floor_tags, camera.file) made relative
 // to the output folder, so that the copy beside the frames still loads.
 std::string relocated_scenario(const fs::path& file, const fs::path& out_dir) {
@@ -94,7 +84,7 @@ void run_synth(const SynthOptions& o) {
   make_output_dir(dir);
   InterruptGuard guard;
   const cv::Size image(camera.intrinsics().width, camera.intrinsics().height);
-  FrameSink frames(dir, file_name_of(sc.name), o.format, o.fps, image);
+  FrameSink frames(dir, core::file_name_of(sc.name), o.format, o.fps, image);
   AtomicFile gt(dir / "groundtruth.csv");
   // The pose and corners are at t_pose, the middle of the frame's exposure [t - exposure, t]: what a
   // blurred frame shows. visible: the fraction of the tag in the image and not hidden.

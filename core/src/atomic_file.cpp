@@ -1,5 +1,6 @@
 #include "smbc/core/atomic_file.hpp"
 
+#include <cctype>
 #include <cerrno>
 #include <csignal>
 #include <regex>
@@ -69,6 +70,14 @@ void check_output_targets(const std::filesystem::path& dir, const std::vector<st
     if (std::filesystem::exists(p, ec) && !std::filesystem::is_regular_file(p, ec))
       fail_argument(argument, "'" + p.string() + "' is in the way: it is not a regular file, so it cannot be replaced");
   }
+}
+
+std::string file_name_of(const std::string& name) {
+  std::string f;
+  for (char c : name) f += (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.') ? c : '_';
+  if (f.empty()) f = "frames";
+  if (f.front() == '.') f.front() = '_';
+  return f;
 }
 
 std::string temp_suffix() { return ".tmp" + std::to_string(::getpid()); }

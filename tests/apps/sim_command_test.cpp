@@ -679,6 +679,23 @@ TEST(CompareCommand, WritesTheTableAndOneRunFolderEach) {
   EXPECT_EQ(r.out.substr(r.out.size() - table.size()), table);
 }
 
+// Run folders come from the scenarios' names: kept inside --out whatever the name says, and
+// unique when two scenarios share one.
+TEST(CompareCommand, RunFoldersStayInsideOutAndAreUnique) {
+  TempDir tmp;
+  std::string text = read_text(kScenarios / "stationary.yaml");
+  const auto at = text.find("name: stationary\n");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, 16, "name: ../escaped");
+  const fs::path scenario = tmp.write("escaped.yaml", text);
+  const fs::path out = tmp.path() / "runs" / "out";
+  const RunResult r = run("compare " + quote(scenario.string()) + " " + quote(scenario.string()) + " --out " + quote(out.string()));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(join(entries(tmp.path() / "runs")), "out");
+  EXPECT_EQ(join(entries(out)), "_._escaped-2-paper-literal, _._escaped-2-potential-field, _._escaped-2-smc, "
+                                "_._escaped-paper-literal, _._escaped-potential-field, _._escaped-smc, table.md");
+}
+
 TEST(CompareCommand, PerturbCountsArrivalsOverNineStarts) {
   TempDir tmp;
   const fs::path out = tmp.path() / "out";

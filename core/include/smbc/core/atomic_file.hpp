@@ -42,6 +42,11 @@ void write_file_atomically(const std::filesystem::path& file, const std::string&
 // (remove_stale_temp_files).
 void make_output_dir(const std::filesystem::path& dir, const std::string& argument = "--out");
 
+// A name from a file (a scenario's) as a file or folder name inside an output folder: letters,
+// digits, '-', '_' and dots that do not lead, so that it cannot leave the folder ("../x" becomes
+// "_._x", "/abs" "_abs"); "frames" when nothing is left.
+std::string file_name_of(const std::string& name);
+
 // Before any work: each of `names` in `dir` is absent or a regular file that a commit can
 // replace, else an InputError naming the argument ("--out: 'out/camera.yaml' is a folder, ...").
 void check_output_targets(const std::filesystem::path& dir, const std::vector<std::string>& names,
