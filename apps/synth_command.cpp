@@ -38,6 +38,10 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// At most this many frames from one synth run (about 55 min at 30 fps; as PNG at 720p some
+// 150 GB), checked before the first.
+constexpr std::uint64_t kMaxFrames = 100000;
+
 struct SynthOptions {
   std::string scenario;
   std::string out;
@@ -72,6 +76,12 @@ void run_synth(const SynthOptions& o) {
   sim::Scenario sc = sim::load_scenario(o.scenario);
   apply_controller_arg(sc, o.controller);
   if (o.duration > 0.0) sc.duration = o.duration;
+  sim::validate_scenario(sc);
+  const sim::FrameClock clock{o.fps, sc.dt, sc.duration};
+  if (sim::frame_count(clock) > kMaxFrames)
+    core::fail_argument("--fps", "a synth run is at most " + std::to_string(kMaxFrames) + " frames; " +
+                                     core::format_number(sc.duration) + " s at " + core::format_number(o.fps) +
+                                     " fps is " + std::to_string(sim::frame_count(clock)) + " (see --duration)");
   const std::optional<cv::Size> size = o.size.empty() ? std::nullopt : std::optional<cv::Size>(parse_size(o.size));
   const calibration::CameraModel camera = sim::scenario_camera(sc, size);
   const sim::Renderer renderer(camera, sc.render);
@@ -97,7 +107,6 @@ void run_synth(const SynthOptions& o) {
     states[i].radius = sc.robots[i].config.body_radius;
     states[i].look = sc.robots[i].look;
   }
-  const sim::FrameClock clock{o.fps, sc.dt, sc.duration};
   std::uint64_t frame = 0;
   {
     core::Progress progress("synth " + sc.name, sim::frame_count(clock), "frames");

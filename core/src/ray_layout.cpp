@@ -12,6 +12,8 @@ namespace smbc::core {
 void validate(const RayLayout& p) {
   if (p.bearings.empty()) {
     if (p.rays < 1) throw InputError::quantity("rays", "must be at least 1, got " + std::to_string(p.rays));
+    if (p.rays > kMaxRays)
+      throw InputError::quantity("rays", "must be at most " + std::to_string(kMaxRays) + ", got " + std::to_string(p.rays));
     if (!std::isfinite(p.fov) || p.fov <= 0.0)
       throw InputError::quantity("fov", "must be a positive number, got " + format_number(p.fov));
   }

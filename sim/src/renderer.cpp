@@ -52,6 +52,8 @@ void validate(const RenderParams& p) {
   };
   if (p.supersample < 1 || p.supersample > 4) bad("supersample", "must be 1..4, got " + std::to_string(p.supersample));
   if (!(p.grid_spacing >= 0.0) || !std::isfinite(p.grid_spacing)) bad("grid_spacing", "must be a non-negative number");
+  // Finer lines would take forever to draw and be a grey floor.
+  if (p.grid_spacing > 0.0 && p.grid_spacing < 0.01) bad("grid_spacing", "must be 0 (no lines) or at least 0.01 m");
   if (!(p.light_gradient >= 0.0 && p.light_gradient < 1.0)) bad("light_gradient", "must be in [0, 1)");
   if (!(p.vignetting >= 0.0 && p.vignetting < 1.0)) bad("vignetting", "must be in [0, 1)");
   if (!(p.noise_std >= 0.0) || !std::isfinite(p.noise_std)) bad("noise_std", "must be a non-negative number");

@@ -442,6 +442,13 @@ Scenario load_scenario(const std::filesystem::path& path) {
       rig.hfov = core::deg_to_rad(r.positive("hfov_deg", core::rad_to_deg(rig.hfov)));
       rig.width = r.integer("width", rig.width);
       rig.height_px = r.integer("height_px", rig.height_px);
+      // Checked before any frame is allocated.
+      for (const auto& [key, px] : {std::pair{"width", rig.width}, std::pair{"height_px", rig.height_px}})
+        if (px < 16 || px > kMaxImageSide)
+          r.fail(key, "must be 16 to " + std::to_string(kMaxImageSide) + " px, got " + std::to_string(px));
+      if (static_cast<double>(rig.width) * rig.height_px > kMaxImagePixels)
+        r.fail("width", "width x height_px is at most " + core::format_number(kMaxImagePixels) + " px, got " +
+                            std::to_string(rig.width) + "x" + std::to_string(rig.height_px));
       rig.target = Vec2(0.5 * (s.world.arena.xmin + s.world.arena.xmax), 0.5 * (s.world.arena.ymin + s.world.arena.ymax));
       if (YAML::Node t = r.optional_node("target")) rig.target = read_point(t, file, r.key_path("target"));
       rig.model = r.choice("model", calibration::kDistortionModelNames, rig.model);
@@ -551,6 +558,12 @@ void validate_scenario(const Scenario& s) {
   } catch (const core::InputError& e) {
     throw e.located(s.source);
   }
+  // Checked before any run: a run of more ticks would take hours and gigabytes of log.
+  if (s.duration / s.dt > kMaxTicks + 0.5)
+    core::fail_key(s.source, "duration", "a run is at most " + std::to_string(static_cast<long>(kMaxTicks)) +
+                                             " ticks; " + core::format_number(s.duration) + " s at dt " +
+                                             core::format_number(s.dt) + " s is " +
+                                             core::format_number(s.duration / s.dt) + " (raise dt or shorten it)");
   const Arena& a = s.world.arena;
   for (std::size_t i = 0; i < s.robots.size(); ++i) {
     const RobotSpec& r = s.robots[i];

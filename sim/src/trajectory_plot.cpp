@@ -169,16 +169,21 @@ PlotLayout plot_layout(const Arena& a, double ppm) {
 }
 
 cv::Mat plot_trajectories(const Scenario& sc, const std::vector<std::vector<PathSample>>& paths, double end_time,
-                          const std::string& caption, double ppm) {
+                          const std::string& caption, double pixels_per_metre) {
   const Arena& a = sc.world.arena;
+  const double sx = a.xmax - a.xmin, sy = a.ymax - a.ymin;
+  const double ppm = std::min({pixels_per_metre, kMaxArenaSidePixels / std::max(sx, sy),
+                               std::sqrt(kMaxArenaPixels / (sx * sy))});
   const PlotLayout l = plot_layout(a, ppm);
   const Frame f{a.xmin, a.ymax, ppm, l.arena.x, l.arena.y};
   cv::Mat img(l.canvas, CV_8UC3, cv::Scalar(255, 255, 255));
 
   // 1 m grid, then the occupancy grids, obstacles and walls.
-  for (double x = std::ceil(a.xmin); x <= a.xmax; x += 1.0)
+  // 1 m apart, or the ticks' step when that is wider (a large arena scaled down).
+  const double gx = std::max(1.0, l.x_step), gy = std::max(1.0, l.y_step);
+  for (double x = std::ceil(a.xmin / gx) * gx; x <= a.xmax; x += gx)
     cv::line(img, f.px({x, a.ymin}), f.px({x, a.ymax}), cv::Scalar(235, 235, 235), 1);
-  for (double y = std::ceil(a.ymin); y <= a.ymax; y += 1.0)
+  for (double y = std::ceil(a.ymin / gy) * gy; y <= a.ymax; y += gy)
     cv::line(img, f.px({a.xmin, y}), f.px({a.xmax, y}), cv::Scalar(235, 235, 235), 1);
   for (const auto& g : sc.world.grids) {
     for (int r = 0; r < g.height; ++r)

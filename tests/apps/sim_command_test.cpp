@@ -580,18 +580,6 @@ std::string compare_args(const std::vector<std::string>& scenarios, const fs::pa
   return args + " --out " + quote(out.string()) + (extra.empty() ? "" : " " + extra);
 }
 
-// Waits (up to 30 s) until DIR holds a temporary output (NAME.tmpPID...): the command has
-// installed its handlers and is writing.
-bool wait_for_temp_output(const fs::path& dir) {
-  for (int i = 0; i < 3000; ++i) {
-    std::error_code ec;
-    for (const auto& e : fs::directory_iterator(dir, ec))
-      if (e.path().filename().string().find(".tmp") != std::string::npos) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  return false;
-}
-
 // SIGINT during a long run (the door scenario with the camera in the loop): the tick in progress
 // ends it, the outputs are written whole and marked interrupted, no temp file stays, exit 130.
 TEST(SimCommand, SigintWritesTheRunSoFarMarkedInterrupted) {
@@ -615,45 +603,6 @@ TEST(SimCommand, SigintWritesTheRunSoFarMarkedInterrupted) {
   ASSERT_FALSE(log.rows.empty());
   EXPECT_NEAR(log.number(log.rows.size() - 1, "t"), end, 0.02 + 1e-9);
   EXPECT_NE(read_text(tmp.path() / "stdout.txt").find("interrupted"), std::string::npos);
-}
-
-// A folder where an output file goes, and repeated tag ids: exit 2 before any work, nothing written.
-TEST(SynthCommand, TargetsInTheWayAndRepeatedIdsAreRefusedBeforeAnyWork) {
-  TempDir tmp;
-  const fs::path out = tmp.path() / "out";
-  fs::create_directories(out / "camera.yaml");
-  const RunResult r = run("synth " + quote((kScenarios / "stationary.yaml").string()) + " --duration 0.1 --out " +
-                          quote(out.string()));
-  EXPECT_EQ(r.exit_code, 2) << r.err;
-  expect_one_error_line(r);
-  EXPECT_NE(r.err.find("camera.yaml' is in the way"), std::string::npos) << r.err;
-  EXPECT_EQ(join(entries(out)), "camera.yaml");
-  const RunResult ids = run("tags --ids 0-3,2-5 --out " + quote((tmp.path() / "tags").string()));
-  EXPECT_EQ(ids.exit_code, 2) << ids.err;
-  expect_one_error_line(ids);
-  EXPECT_NE(ids.err.find("--ids: id 2 is given twice"), std::string::npos) << ids.err;
-  EXPECT_FALSE(fs::exists(tmp.path() / "tags"));
-}
-
-// SIGTERM during synth: the frames made so far and their ground truth, whole; exit 143.
-TEST(SynthCommand, SigtermWritesTheFramesSoFar) {
-  TempDir tmp;
-  const fs::path out = tmp.path() / "out";
-  fs::create_directories(out);
-  Child c = spawn("synth " + quote((kScenarios / "doors.yaml").string()) + " --format png --out " + quote(out.string()),
-                  tmp.path() / "stdout.txt", tmp.path() / "stderr.txt");
-  ASSERT_TRUE(wait_for_temp_output(out)) << read_text(tmp.path() / "stderr.txt");
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
-  ::kill(c.pid(), SIGTERM);
-  EXPECT_EQ(c.wait_exit(), 143) << read_text(tmp.path() / "stderr.txt");
-  EXPECT_EQ(join(entries(out)), "camera.yaml, frames, groundtruth.csv, robots.yaml, scenario.yaml");
-  const std::size_t frames = entries(out / "frames").size();
-  EXPECT_GT(frames, 0u);
-  const Csv gt = read_csv(out / "groundtruth.csv");
-  ASSERT_FALSE(gt.rows.empty());
-  EXPECT_EQ(gt.rows.back()[0] + 1, static_cast<double>(frames));  // one robot: one row per frame
-  EXPECT_EQ(gt.rows.size(), frames);
-  EXPECT_NE(read_text(tmp.path() / "stdout.txt").find("interrupted at t ="), std::string::npos);
 }
 
 TEST(CompareCommand, WritesTheTableAndOneRunFolderEach) {

@@ -11,6 +11,7 @@
 //   5. tags: one PNG per id, big enough to print the asked size at the asked dpi, decodable.
 #include <gtest/gtest.h>
 
+#include "child_process.hpp"
 #include "test_support.hpp"
 #include <sys/wait.h>
 #include <unistd.h>
@@ -20,6 +21,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -33,6 +35,7 @@
 #include <random>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "smbc/calibration/camera_model.hpp"
@@ -51,7 +54,8 @@ using Eigen::Vector3d;
 
 const fs::path kSource = SMBC_SOURCE_DIR;
 const fs::path kExe = SMBC_EXE;
-const fs::path kDoors = kSource / "datasets" / "scenarios" / "doors.yaml";
+const fs::path kScenarios = kSource / "datasets" / "scenarios";
+const fs::path kDoors = kScenarios / "doors.yaml";
 
 constexpr const char* kHeader =
     "frame,t,robot,tag_id,x,y,yaw,c0_u,c0_v,c1_u,c1_v,c2_u,c2_v,c3_u,c3_v,t_pose,visible";
@@ -713,6 +717,52 @@ TEST(TagsCommand, BadArguments) {
   const RunResult ok = run(tags_args("--family tag16h5 --ids 29 --size-mm 40", tmp.path() / "t"));
   EXPECT_EQ(ok.exit_code, 0) << ok.err;
   EXPECT_TRUE(fs::is_regular_file(tmp.path() / "t" / "tag16h5_00029.png"));
+}
+
+// A folder where an output file goes, and repeated tag ids: exit 2 before any work, nothing written.
+TEST(SynthCommand, TargetsInTheWayAndRepeatedIdsAreRefusedBeforeAnyWork) {
+  TempDir tmp;
+  const fs::path out = tmp.path() / "out";
+  fs::create_directories(out / "camera.yaml");
+  const RunResult r = run("synth " + quote((kScenarios / "stationary.yaml").string()) + " --duration 0.1 --out " +
+                          quote(out.string()));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  expect_one_error_line(r);
+  EXPECT_NE(r.err.find("camera.yaml' is in the way"), std::string::npos) << r.err;
+  EXPECT_EQ(join(entries(out)), "camera.yaml");
+  const RunResult ids = run("tags --ids 0-3,2-5 --out " + quote((tmp.path() / "tags").string()));
+  EXPECT_EQ(ids.exit_code, 2) << ids.err;
+  expect_one_error_line(ids);
+  EXPECT_NE(ids.err.find("--ids: id 2 is given twice"), std::string::npos) << ids.err;
+  EXPECT_FALSE(fs::exists(tmp.path() / "tags"));
+  // More frames than one run may make (5000 s at 30 fps).
+  const RunResult many = run("synth " + quote((kScenarios / "stationary.yaml").string()) + " --duration 5000 --out " +
+                             quote((tmp.path() / "many").string()));
+  EXPECT_EQ(many.exit_code, 2) << many.err;
+  expect_one_error_line(many);
+  EXPECT_NE(many.err.find("at most 100000 frames"), std::string::npos) << many.err;
+  EXPECT_FALSE(fs::exists(tmp.path() / "many"));
+}
+
+// SIGTERM during synth: the frames made so far and their ground truth, whole; exit 143.
+TEST(SynthCommand, SigtermWritesTheFramesSoFar) {
+  TempDir tmp;
+  const fs::path out = tmp.path() / "out";
+  fs::create_directories(out);
+  Child c = spawn("synth " + quote((kScenarios / "doors.yaml").string()) + " --format png --out " + quote(out.string()),
+                  tmp.path() / "stdout.txt", tmp.path() / "stderr.txt");
+  ASSERT_TRUE(wait_for_temp_output(out)) << read_text(tmp.path() / "stderr.txt");
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  ::kill(c.pid(), SIGTERM);
+  EXPECT_EQ(c.wait_exit(), 143) << read_text(tmp.path() / "stderr.txt");
+  EXPECT_EQ(join(entries(out)), "camera.yaml, frames, groundtruth.csv, robots.yaml, scenario.yaml");
+  const std::size_t frames = entries(out / "frames").size();
+  EXPECT_GT(frames, 0u);
+  const Csv gt = read_csv(out / "groundtruth.csv");
+  ASSERT_FALSE(gt.rows.empty());
+  EXPECT_EQ(gt.rows.back()[0] + 1, static_cast<double>(frames));  // one robot: one row per frame
+  EXPECT_EQ(gt.rows.size(), frames);
+  EXPECT_NE(read_text(tmp.path() / "stdout.txt").find("interrupted at t ="), std::string::npos);
 }
 
 }  // namespace

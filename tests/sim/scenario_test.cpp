@@ -602,6 +602,17 @@ TEST(ScenarioErrors, OutOfRange) {
   // yaml-cpp would read the first dt and drop the second.
   const fs::path f12 = tmp.write("s12.yaml", std::string(kArena) + "dt: 0.02\ndt: 0.1\n" + kOneRobot);
   expect_config_error(f12, {"'dt'", "given twice"});
+  // Limits, before any work: ticks of a run, rays, a camera's pixels, render grid lines.
+  const fs::path f13 = tmp.write("s13.yaml", std::string(kArena) + "dt: 1e-9\n" + kOneRobot);
+  expect_config_error(f13, {"'duration'", "at most 1000000 ticks"});
+  const fs::path f14 = tmp.write("s14.yaml", std::string(kArena) + "sensor: {rays: 2000000000}\n" + kOneRobot);
+  expect_config_error(f14, {"sensor.rays", "at most 100000"});
+  const fs::path f15 = tmp.write("s15.yaml", std::string(kArena) + "camera: {width: 100000}\n" + kOneRobot);
+  expect_config_error(f15, {"'camera.width'", "16 to 16384 px"});
+  const fs::path f16 = tmp.write("s16.yaml", std::string(kArena) + "camera: {width: 16000, height_px: 16000}\n" + kOneRobot);
+  expect_config_error(f16, {"'camera.width'", "width x height_px is at most"});
+  const fs::path f17 = tmp.write("s17.yaml", std::string(kArena) + "render: {grid_spacing: 1e-7}\n" + kOneRobot);
+  expect_config_error(f17, {"render.grid_spacing", "at least 0.01 m"});
 }
 
 TEST(ScenarioErrors, InvalidYamlSyntax) {

@@ -135,3 +135,20 @@ TEST(TrajectoryPlot, AxisLabelsSitInTheMarginAndTheColourBarRunsFromDtgToOa) {
   EXPECT_EQ(img.at<cv::Vec3b>(r.y + 80, r.x + 40), bgr(oa_weight_colour(0.0)));
   EXPECT_EQ(img.at<cv::Vec3b>(r.y + 80, r.x + 75), bgr(oa_weight_colour(1.0)));  // short of the end circle
 }
+
+// A 10 km arena at the default 160 px/m would be 1.6 million pixels a side: it is drawn at fewer
+// pixels per metre, within the budget, with the obstacle still where it is.
+TEST(TrajectoryPlot, ALargeArenaIsScaledDownToThePixelBudget) {
+  Scenario s = two_by_one();
+  s.world.arena = {0, 0, 10000, 5000, true};
+  s.world.obstacles = {Circle{{5000, 2500}, 200}};
+  const cv::Mat img = plot_trajectories(s, {{{{100, 100}, 0.0}}}, 1.0, "large");
+  ASSERT_FALSE(img.empty());
+  const double ppm = std::sqrt(kMaxArenaPixels / (10000.0 * 5000.0));
+  const PlotLayout l = plot_layout(s.world.arena, ppm);
+  EXPECT_EQ(img.size(), l.canvas);
+  EXPECT_LE(l.arena.area(), kMaxArenaPixels * 1.01);
+  EXPECT_LE(std::max(l.arena.width, l.arena.height), kMaxArenaSidePixels);
+  const cv::Point centre = l.arena.tl() + cv::Point(l.arena.width / 2, l.arena.height / 2);
+  EXPECT_GT(img.at<cv::Vec3b>(centre)[2], 150);  // the obstacle, red
+}

@@ -13,8 +13,10 @@
 #include <unistd.h>
 
 #include <array>
+#include <chrono>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <utility>
 #include <vector>
 
@@ -91,6 +93,18 @@ inline Child spawn_shell(const std::string& command) {
 // `smbc ARGS` (ARGS already quoted), stdout and stderr to files.
 inline Child spawn(const std::string& args, const fs::path& out, const fs::path& err) {
   return spawn_shell("exec " + quote(SMBC_EXE) + " " + args + " >" + quote(out.string()) + " 2>" + quote(err.string()));
+}
+
+// Waits (up to 30 s) until DIR holds a temporary output (NAME.tmpPID...): the command has
+// installed its handlers and is writing.
+inline bool wait_for_temp_output(const fs::path& dir) {
+  for (int i = 0; i < 3000; ++i) {
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(dir, ec))
+      if (e.path().filename().string().find(".tmp") != std::string::npos) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return false;
 }
 
 // A UDP socket on a free loopback port.

@@ -10,6 +10,9 @@
 
 namespace smbc::core {
 
+// At most this many rays (checked before the bearings are made): 2D lidars have a few thousand.
+inline constexpr int kMaxRays = 100000;
+
 struct RayLayout {
   int rays = 16;                        // evenly spaced over fov
   double fov = 2.0 * std::numbers::pi;  // rad; full ring if >= 2 pi, else centred on the heading, ends included

@@ -19,6 +19,12 @@
 
 namespace smbc::sim {
 
+// Limits checked before any work: the ticks of one run (duration / dt), and a scenario camera's
+// image (each side, and in all).
+inline constexpr double kMaxTicks = 1e6;
+inline constexpr int kMaxImageSide = 16384;
+inline constexpr double kMaxImagePixels = 40e6;
+
 struct RobotSpec {
   std::string name;
   control::Pose2 start;

@@ -41,6 +41,12 @@ struct PlotLayout {
 
 PlotLayout plot_layout(const Arena& arena, double pixels_per_metre);
 
+// The arena's part of the figure at most: larger arenas are drawn at fewer pixels per metre
+// than asked, so that a figure never needs more memory than this, whatever the arena's size.
+inline constexpr double kMaxArenaSidePixels = 8000.0;
+inline constexpr double kMaxArenaPixels = 16e6;
+
+// pixels_per_metre: as asked, or less (kMaxArenaSidePixels, kMaxArenaPixels).
 cv::Mat plot_trajectories(const Scenario& scenario, const std::vector<std::vector<PathSample>>& paths,
                           double end_time, const std::string& caption, double pixels_per_metre = 160.0);
 
