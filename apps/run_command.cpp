@@ -308,7 +308,8 @@ void Run::run() {
   try {
     open_sinks();
   } catch (...) {
-    if (!existed) fs::remove(dir);  // still empty
+    std::error_code ec;
+    if (!existed) fs::remove_all(dir, ec);  // made by this run: nothing of the user's is in it
     throw;
   }
   core::AtomicFile log(dir / "log.csv"), summary(dir / "summary.json");

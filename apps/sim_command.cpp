@@ -42,10 +42,16 @@ struct SimOptions {
   ServeParams serve;  // pipeline empty: not serving
 };
 
-sim::SimResult run_and_write(const sim::Scenario& sc, const std::filesystem::path& dir,
+// A run's result, and the signal that ended it (0: it ended by itself), read once.
+struct RunOutcome {
+  sim::SimResult result;
+  int signal = 0;
+};
+
+RunOutcome run_and_write(const sim::Scenario& sc, const std::filesystem::path& dir,
                              const std::optional<CameraLoopParams>& camera = std::nullopt,
                              const std::optional<ServeParams>& serve = std::nullopt);
-std::string run_line(const sim::Scenario& sc, const sim::SimResult& res, const std::filesystem::path& dir);
+std::string run_line(const sim::Scenario& sc, const RunOutcome& run, const std::filesystem::path& dir);
 
 // The options' counts and ranges are CLI11's (add_sim_command); what is left is to apply them.
 void run_sim(const SimOptions& o) {
@@ -67,10 +73,10 @@ void run_sim(const SimOptions& o) {
     serve->fps = o.camera_params.fps;
   }
   InterruptGuard guard;
-  const sim::SimResult res =
+  const RunOutcome run =
       run_and_write(sc, o.out, o.camera ? std::optional<CameraLoopParams>(o.camera_params) : std::nullopt, serve);
-  std::cout << run_line(sc, res, o.out);
-  if (const int sig = InterruptGuard::signal()) throw Interrupted(sig);
+  std::cout << run_line(sc, run, o.out);
+  if (run.signal) throw Interrupted(run.signal);
 }
 
 // The columns log.csv gains with the camera in the loop: the estimate the tick's command came from.
@@ -92,7 +98,7 @@ std::vector<std::string> estimate_cells(const RobotEstimate& e) {
 // Runs a validated scenario and writes log.csv, summary.json and trajectory.png into dir, all
 // three complete or none of them. With `camera`, the robots are driven by the vision pipeline on
 // rendered frames (camera_loop.hpp).
-sim::SimResult run_and_write(const sim::Scenario& sc, const std::filesystem::path& dir,
+RunOutcome run_and_write(const sim::Scenario& sc, const std::filesystem::path& dir,
                              const std::optional<CameraLoopParams>& camera, const std::optional<ServeParams>& serve) {
   // Bad input is refused before any output.
   std::unique_ptr<CameraLoop> loop;
@@ -123,7 +129,8 @@ sim::SimResult run_and_write(const sim::Scenario& sc, const std::filesystem::pat
   while (!InterruptGuard::signal() && simulation.step(on_tick)) {
   }
   const sim::SimResult& res = simulation.result();
-  const bool interrupted = InterruptGuard::signal() != 0;
+  const int signal = InterruptGuard::signal();
+  const bool interrupted = signal != 0;
   for (std::size_t i = 0; i < sc.robots.size(); ++i)
     paths[i].push_back({simulation.robots()[i].pose().position(), 0.0});
 
@@ -164,16 +171,17 @@ sim::SimResult run_and_write(const sim::Scenario& sc, const std::filesystem::pat
   fig_file.stream().write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
 
   AtomicFile::commit_all({&log, &sum, &fig_file});
-  return res;
+  return {res, signal};
 }
 
 // What a run says on stdout: "doors [smc]: all reached, no collision, t = 32.98 s -> out/sim".
-std::string run_line(const sim::Scenario& sc, const sim::SimResult& res, const std::filesystem::path& dir) {
+std::string run_line(const sim::Scenario& sc, const RunOutcome& run, const std::filesystem::path& dir) {
+  const sim::SimResult& res = run.result;
   std::ostringstream o;
   o << sc.name << " [" << control::to_string(sc.controller.kind)
     << "]: " << (res.all_reached() ? "all reached" : "not all reached")
     << (res.any_collision() ? ", collision" : ", no collision") << ", t = " << res.end_time << " s"
-    << (InterruptGuard::signal() ? ", interrupted" : "") << " -> " << dir.string() << "\n";
+    << (run.signal ? ", interrupted" : "") << " -> " << dir.string() << "\n";
   return o.str();
 }
 
@@ -218,6 +226,7 @@ void run_compare(const std::vector<std::string>& files, const std::string& out, 
   // rest are "not run" in the table. A sweep (--perturb) writes no runs and is simply killed.
   std::optional<InterruptGuard> guard;
   if (!perturb) guard.emplace();
+  int stopped_by = 0;  // the signal that ended a run
   std::ostringstream table;
   table << "| scenario |";
   for (auto k : kinds) table << " " << control::to_string(k) << " |";
@@ -239,15 +248,16 @@ void run_compare(const std::vector<std::string>& files, const std::string& out, 
           });
           done = before + runs_each;
           table << " " << sweep_cell(counts) << " |";
-        } else if (InterruptGuard::signal()) {
+        } else if (stopped_by) {
           table << " not run |";
         } else {
           const auto dir = std::filesystem::path(out) / (folders[s] + "-" + std::string(control::to_string(k)));
-          const sim::SimResult res = run_and_write(sc, dir);
+          const RunOutcome run = run_and_write(sc, dir);
           progress.clear();
-          std::cout << run_line(sc, res, dir) << std::flush;
+          std::cout << run_line(sc, run, dir) << std::flush;
           progress.update(++done);
-          table << " " << (InterruptGuard::signal() ? std::string("interrupted") : cell(res)) << " |";
+          table << " " << (run.signal ? std::string("interrupted") : cell(run.result)) << " |";
+          stopped_by = run.signal;
         }
       }
       table << "\n";
@@ -258,7 +268,7 @@ void run_compare(const std::vector<std::string>& files, const std::string& out, 
   md.stream() << table.str();
   md.commit();
   std::cout << table.str();
-  if (const int sig = InterruptGuard::signal()) throw Interrupted(sig);
+  if (stopped_by) throw Interrupted(stopped_by);
 }
 
 }  // namespace

@@ -75,11 +75,17 @@ std::string relocated_scenario(const fs::path& file, const fs::path& out_dir) {
 void run_synth(const SynthOptions& o) {
   sim::Scenario sc = sim::load_scenario(o.scenario);
   apply_controller_arg(sc, o.controller);
-  if (o.duration > 0.0) sc.duration = o.duration;
+  if (o.duration > 0.0) {
+    sc.duration = o.duration;
+    if (sc.duration < sc.dt || sc.duration / sc.dt > sim::kMaxTicks + 0.5)
+      core::fail_argument("--duration", "must be from dt (" + core::format_number(sc.dt) + " s) to " +
+                                            core::format_number(sim::kMaxTicks) + " ticks of it, got " +
+                                            core::format_number(o.duration) + " s");
+  }
   sim::validate_scenario(sc);
   const sim::FrameClock clock{o.fps, sc.dt, sc.duration};
   if (sim::frame_count(clock) > kMaxFrames)
-    core::fail_argument("--fps", "a synth run is at most " + std::to_string(kMaxFrames) + " frames; " +
+    core::fail_argument("--fps", "a synth run is at most " + std::to_string(kMaxFrames) + " frames (--fps x --duration); " +
                                      core::format_number(sc.duration) + " s at " + core::format_number(o.fps) +
                                      " fps is " + std::to_string(sim::frame_count(clock)) + " (see --duration)");
   const std::optional<cv::Size> size = o.size.empty() ? std::nullopt : std::optional<cv::Size>(parse_size(o.size));
@@ -90,7 +96,9 @@ void run_synth(const SynthOptions& o) {
               << "; groundtruth.csv's visible column says which tags are in view\n";
 
   const fs::path dir(o.out);
-  core::check_output_targets(dir, {"groundtruth.csv", "scenario.yaml", "robots.yaml", "camera.yaml"});
+  std::vector<std::string> targets{"groundtruth.csv", "scenario.yaml", "robots.yaml", "camera.yaml"};
+  if (o.format == "mp4") targets.push_back(core::file_name_of(sc.name) + ".mp4");  // frames/ is a folder
+  core::check_output_targets(dir, targets);
   make_output_dir(dir);
   InterruptGuard guard;
   const cv::Size image(camera.intrinsics().width, camera.intrinsics().height);
@@ -137,6 +145,7 @@ void run_synth(const SynthOptions& o) {
     // progress and its frames: the outputs are then written for the frames made.
     while (!InterruptGuard::signal() && simulation.step()) render_due();
   }  // ~Progress clears its line before anything is printed
+  const int signal = InterruptGuard::signal();  // read once: what is written says the same
 
   AtomicFile camera_file(dir / "camera.yaml");
   camera_file.stream() << calibration::calibration_yaml_text({camera.intrinsics(), camera.camera_from_world()});
@@ -161,9 +170,9 @@ void run_synth(const SynthOptions& o) {
   AtomicFile::commit_all({&gt, &world, &robots, &camera_file});
   frames.commit();
   std::cout << sc.name << ": " << frame << " frames of " << image.width << "x" << image.height << " at " << o.fps
-            << " fps" << (InterruptGuard::signal() ? ", interrupted at t = " + core::format_number(simulation.time()) + " s" : "")
+            << " fps" << (signal ? ", interrupted at t = " + core::format_number(simulation.time()) + " s" : "")
             << " -> " << frames.target().string() << "\n";
-  if (const int sig = InterruptGuard::signal()) throw Interrupted(sig);
+  if (signal) throw Interrupted(signal);
 }
 
 struct TagsOptions {

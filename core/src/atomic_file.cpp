@@ -80,10 +80,10 @@ std::string file_name_of(const std::string& name) {
   return f;
 }
 
-std::string temp_suffix() { return ".tmp" + std::to_string(::getpid()); }
+std::string temp_suffix() { return ".tmp.smbc" + std::to_string(::getpid()); }
 
 std::size_t remove_stale_temp_files(const std::filesystem::path& dir) {
-  static const std::regex kTemp(R"(.*\.tmp([0-9]{1,9})(\.[A-Za-z0-9]+)?)");
+  static const std::regex kTemp(R"(.*\.tmp\.smbc([0-9]{1,9})(\.[A-Za-z0-9]+)?)");
   std::size_t removed = 0;
   std::error_code ec;
   for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {

@@ -418,8 +418,6 @@ Scenario load_scenario(const std::filesystem::path& path) {
   if (seed < 0) top.fail("seed", "must not be negative, got " + std::to_string(seed));  // as --seed
   s.seed = static_cast<std::uint64_t>(seed);
   if (s.dt > 0.5) top.fail("dt", "must be at most 0.5 s, got " + std::to_string(s.dt));
-  if (s.duration < s.dt)
-    top.fail("duration", "must be at least dt (" + core::format_number(s.dt) + " s), got " + core::format_number(s.duration));
   read_world(top, s.world, path.parent_path());
 
   if (YAML::Node c = top.optional_node("controller")) {
@@ -558,6 +556,9 @@ void validate_scenario(const Scenario& s) {
   } catch (const core::InputError& e) {
     throw e.located(s.source);
   }
+  if (s.duration < s.dt)
+    core::fail_key(s.source, "duration", "must be at least dt (" + core::format_number(s.dt) + " s), got " +
+                                             core::format_number(s.duration));
   // Checked before any run: a run of more ticks would take hours and gigabytes of log.
   if (s.duration / s.dt > kMaxTicks + 0.5)
     core::fail_key(s.source, "duration", "a run is at most " + std::to_string(static_cast<long>(kMaxTicks)) +

@@ -440,6 +440,10 @@ TEST(RunErrors, BadInputGivesOneLineAndExit2) {
       {sample_args(out) + " --goal agent:1", "--goal: expected NAME:x,y"},
       {sample_args(out) + " --send " + quote("csv:" + (tmp.path() / "none/commands.csv").string()), "--send"},
       {sample_args(out) + " --send " + quote("serial://" + empty.string()), "no robot has a line template"},
+      // A CSV sink in the new folder, then a sink refused: the folder goes, the CSV with it.
+      {sample_args(out) + " --send " + quote("csv:" + (out / "commands.csv").string()) + " --send " +
+           quote("serial://" + empty.string()),
+       "no robot has a line template"},
   };
   for (const auto& c : cases) {
     const auto r = test::run(c.args);

@@ -587,8 +587,8 @@ TEST(SimCommand, SigintWritesTheRunSoFarMarkedInterrupted) {
   const fs::path out = tmp.path() / "out";
   fs::create_directories(out);
   Child c = spawn(sim_args("doors.yaml", out, "--camera"), tmp.path() / "stdout.txt", tmp.path() / "stderr.txt");
-  ASSERT_TRUE(wait_for_temp_output(out)) << read_text(tmp.path() / "stderr.txt");
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  // The log past its header: ticks have run (the header is about 200 bytes).
+  ASSERT_TRUE(wait_for_temp_output(out, 1000)) << read_text(tmp.path() / "stderr.txt");
   ::kill(c.pid(), SIGINT);
   EXPECT_EQ(c.wait_exit(), 130) << read_text(tmp.path() / "stderr.txt");
   EXPECT_EQ(join(entries(out)), "log.csv, summary.json, trajectory.png");

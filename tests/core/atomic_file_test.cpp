@@ -78,17 +78,19 @@ TEST_F(AtomicFileTest, TheNextRunRemovesTheTempFilesOfAKilledRun) {
   if (child == 0) ::_exit(0);
   ::waitpid(child, nullptr, 0);
   const std::string dead = std::to_string(child), alive = std::to_string(::getppid());
-  for (const std::string& name : std::vector<std::string>{"log.csv.tmp" + dead, "doors.tmp" + dead + ".mp4",
-                                                          "summary.json.tmp" + alive, "notes.tmp", "keep.txt",
-                                                          ".camera.tmp" + dead + ".yaml"})
+  // A user's own "notes.tmp2024.txt" is not ours: it stays, whatever process 2024 is.
+  for (const std::string& name : std::vector<std::string>{"log.csv.tmp.smbc" + dead, "doors.tmp.smbc" + dead + ".mp4",
+                                                          "summary.json.tmp.smbc" + alive, "notes.tmp",
+                                                          "notes.tmp" + dead + ".txt", "keep.txt"})
     std::ofstream(dir_ / name) << "x";
-  fs::create_directories(dir_ / ("frames.tmp" + dead));
-  std::ofstream(dir_ / ("frames.tmp" + dead) / "frame_000000.png") << "x";
+  fs::create_directories(dir_ / ("frames.tmp.smbc" + dead));
+  std::ofstream(dir_ / ("frames.tmp.smbc" + dead) / "frame_000000.png") << "x";
   make_output_dir(dir_);
   std::vector<std::string> left;
   for (const auto& e : fs::directory_iterator(dir_)) left.push_back(e.path().filename().string());
   std::sort(left.begin(), left.end());
-  EXPECT_EQ(left, (std::vector<std::string>{"keep.txt", "notes.tmp", "summary.json.tmp" + alive}));
+  EXPECT_EQ(left, (std::vector<std::string>{"keep.txt", "notes.tmp", "notes.tmp" + dead + ".txt",
+                                            "summary.json.tmp.smbc" + alive}));
   EXPECT_EQ(remove_stale_temp_files(dir_), 0u);
 }
 

@@ -66,6 +66,7 @@ class Child {
   }
   // Its exit code, or minus the signal that ended it.
   int wait_exit() {
+    if (pid_ <= 0) return -1;  // never started, or reaped already
     int status = 0;
     ::waitpid(pid_, &status, 0);
     pid_ = -1;
@@ -95,13 +96,16 @@ inline Child spawn(const std::string& args, const fs::path& out, const fs::path&
   return spawn_shell("exec " + quote(SMBC_EXE) + " " + args + " >" + quote(out.string()) + " 2>" + quote(err.string()));
 }
 
-// Waits (up to 30 s) until DIR holds a temporary output (NAME.tmpPID...): the command has
-// installed its handlers and is writing.
-inline bool wait_for_temp_output(const fs::path& dir) {
-  for (int i = 0; i < 3000; ++i) {
+// Waits (up to 60 s) until DIR holds a temporary output (NAME.tmp.smbcPID...) of at least
+// min_bytes: the command has installed its handlers and is writing (min_bytes past a header:
+// it has done some work).
+inline bool wait_for_temp_output(const fs::path& dir, std::uintmax_t min_bytes = 0) {
+  for (int i = 0; i < 6000; ++i) {
     std::error_code ec;
     for (const auto& e : fs::directory_iterator(dir, ec))
-      if (e.path().filename().string().find(".tmp") != std::string::npos) return true;
+      if (e.path().filename().string().find(".tmp.smbc") != std::string::npos &&
+          (min_bytes == 0 || (e.is_regular_file(ec) && e.file_size(ec) >= min_bytes)))
+        return true;
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   return false;

@@ -134,7 +134,11 @@ void Pipeline::detect(const cv::Mat& gray, double t) {
     RoiParams roi = params_.roi;
     if (trackers_[i].status(t) != TrackStatus::Tracked && last_seen_[i])
       roi.margin += 2.0 * robots_[i].config.max_wheel_speed * (t - last_seen_[i]->t);
-    out_.windows.push_back(search_window(camera_, *predicted, mounts_[i], roi));
+    const cv::Rect window = search_window(camera_, *predicted, mounts_[i], roi);
+    // No window (its prediction left the image, or a grown corner would not project): the lost
+    // robots' sweep looks for it.
+    if (window.empty()) any_lost = true;
+    out_.windows.push_back(window);
   }
   out_.windows = merge_windows(std::move(out_.windows));
   out_.detections = detect_in_windows(*window_detector_, gray, out_.windows);

@@ -48,17 +48,18 @@ void make_output_dir(const std::filesystem::path& dir, const std::string& argume
 std::string file_name_of(const std::string& name);
 
 // Before any work: each of `names` in `dir` is absent or a regular file that a commit can
-// replace, else an InputError naming the argument ("--out: 'out/camera.yaml' is a folder, ...").
+// replace, else an InputError naming the argument ("--out: 'out/camera.yaml' is in the way: ...").
 void check_output_targets(const std::filesystem::path& dir, const std::vector<std::string>& names,
                           const std::string& argument = "--out");
 
 // Removes the entries of `dir` (files or folders) named as this project names its temporary
-// outputs, NAME.tmpPID or NAME.tmpPID.EXT, whose process PID no longer runs: what a run killed by
-// SIGKILL (or a crash) left behind. Another run still writing there keeps its files. Returns the
-// number removed.
+// outputs, NAME.tmp.smbcPID or NAME.tmp.smbcPID.EXT, whose process PID no longer runs: what a run
+// killed by SIGKILL (or a crash) left behind. Another run still writing there keeps its files
+// (on this machine: a PID of another host or PID namespace writing the same folder is not seen).
+// Returns the number removed.
 std::size_t remove_stale_temp_files(const std::filesystem::path& dir);
 
-// The suffix of the temporary name of an output written by this process: ".tmpPID".
+// The suffix of the temporary name of an output written by this process: ".tmp.smbcPID".
 std::string temp_suffix();
 
 }  // namespace smbc::core

@@ -29,10 +29,10 @@ namespace smbc::vision {
 struct RoiParams {
   bool enabled = true;        // false: every frame is searched whole
   // frames; the whole frame, with the detector's decimation, is swept (step 4) once in this many
-  // frames (and searched at once whenever a robot is not tracked)
   int full_frame_every = 30;
-  // frames; while a robot is lost, the whole frame at the windows' resolution is swept once in this
-  // many: a robot missing from the table must not make any frame as slow as that (90 ms at 720p)
+  // frames; while a robot is lost (or its window is empty), the whole frame at the windows'
+  // resolution is swept once in this many: a robot missing from the table must not make any frame
+  // as slow as that (90 ms at 720p)
   int lost_search_every = 10;
   double margin = 0.06;       // m, added to each side of the tag square on its plane (step 1)
   int pad_px = 6;             // px, added to each side of the window
