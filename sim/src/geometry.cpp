@@ -89,7 +89,59 @@ std::optional<double> polygon_cast(const Polygon& poly, const Vec2& o, const Vec
   return std::nullopt;
 }
 
+// Orientation of c against the line a -> b: > 0 to its left, 0 on it.
+double orient(const Vec2& a, const Vec2& b, const Vec2& c) { return cross(b - a, c - a); }
+
+// p, collinear with [a, b], lies on it.
+bool within(const Vec2& a, const Vec2& b, const Vec2& p) {
+  return std::min(a.x(), b.x()) <= p.x() && p.x() <= std::max(a.x(), b.x()) && std::min(a.y(), b.y()) <= p.y() &&
+         p.y() <= std::max(a.y(), b.y());
+}
+
+// The closed segments [a, b] and [c, d] share a point (crossing, touching or overlapping).
+bool segments_meet(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d) {
+  const double d1 = orient(c, d, a), d2 = orient(c, d, b), d3 = orient(a, b, c), d4 = orient(a, b, d);
+  if (((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0))) return true;
+  return (d1 == 0 && within(c, d, a)) || (d2 == 0 && within(c, d, b)) || (d3 == 0 && within(a, b, c)) ||
+         (d4 == 0 && within(a, b, d));
+}
+
 }  // namespace
+
+std::optional<std::string> polygon_defect(const std::vector<Vec2>& pts) {
+  const std::size_t n = pts.size();
+  if (n < 3) return "must have at least 3 points, got " + std::to_string(n);
+  if (n > kMaxPolygonPoints)
+    return "must have at most " + std::to_string(kMaxPolygonPoints) + " points, got " + std::to_string(n);
+  for (const auto& q : pts)
+    if (!q.allFinite()) return std::string("must be finite");
+  const auto other = std::find_if(pts.begin(), pts.end(), [&](const Vec2& p) { return p != pts[0]; });
+  if (other == pts.end() ||
+      std::all_of(pts.begin(), pts.end(), [&](const Vec2& p) { return orient(pts[0], *other, p) == 0; }))
+    return std::string("must enclose an area (the points are on one line)");
+  for (std::size_t i = 0; i < n; ++i)
+    if (pts[i] == pts[(i + 1) % n])
+      return "must not repeat a point (points " + std::to_string(i) + " and " + std::to_string((i + 1) % n) + ")";
+  // Edge i runs from point i to point i + 1. Adjacent edges may share only their common point;
+  // any other two may share none: a bow-tie or a polygon that touches itself is not simple.
+  auto edge = [&](std::size_t i) { return std::pair{pts[i], pts[(i + 1) % n]}; };
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto [a, b] = edge(i);
+    for (std::size_t j = i + 1; j < n; ++j) {
+      const auto [c, d] = edge(j);
+      auto on = [](const Vec2& p, const Vec2& q, const Vec2& x) { return orient(p, q, x) == 0 && within(p, q, x); };
+      // Adjacent edges fold back when the far end of one lies on the other.
+      const bool meet = j == i + 1               ? on(a, b, d) || on(c, d, a)
+                        : (i == 0 && j == n - 1) ? on(a, b, c) || on(c, d, b)
+                                                 : segments_meet(a, b, c, d);
+      if (meet)
+        return "must be a simple polygon: edge " + std::to_string(i) + " (points " + std::to_string(i) + " to " +
+               std::to_string((i + 1) % n) + ") and edge " + std::to_string(j) + " (points " + std::to_string(j) +
+               " to " + std::to_string((j + 1) % n) + ") cross or touch";
+    }
+  }
+  return std::nullopt;
+}
 
 void validate(const Shape& shape) {
   std::visit(Overloaded{
@@ -108,11 +160,8 @@ void validate(const Shape& shape) {
                    if (!std::isfinite(b.yaw)) throw core::InputError::quantity("box.yaw", "must be finite");
                  },
                  [](const Polygon& p) {
-                   if (p.points.size() < 3)
-                     throw core::InputError::quantity(
-                         "polygon.points", "must have at least 3 points, got " + std::to_string(p.points.size()));
-                   for (const auto& q : p.points)
-                     if (!q.allFinite()) throw core::InputError::quantity("polygon.points", "must be finite");
+                   if (const auto defect = polygon_defect(p.points))
+                     throw core::InputError::quantity("points", *defect);  // the file's key
                  },
              },
              shape);

@@ -306,8 +306,51 @@ TEST(Geometry, ValidateNamesField) {
   };
   EXPECT_EQ(message(Circle{{0, 0}, 0.0}), "circle.radius: must be positive, got 0");
   EXPECT_EQ(message(Box{{0, 0}, {1, -1}, 0}), "box.size: must be positive, got [1, -1]");
-  EXPECT_EQ(message(Polygon{{{0, 0}, {1, 0}}}), "polygon.points: must have at least 3 points, got 2");
+  EXPECT_EQ(message(Polygon{{{0, 0}, {1, 0}}}), "points: must have at least 3 points, got 2");
   EXPECT_EQ(message(ell()), "no throw");
+}
+
+// Random star-shaped polygons (vertices sorted by angle about an inside point) are simple; the
+// same with two neighbouring vertices of a convex one swapped is a bow-tie.
+TEST(PolygonDefect, StarShapesAreSimpleAndSwappedNeighboursCross) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> radius(0.2, 2.0), jitter(-0.4, 0.4);
+  for (int trial = 0; trial < 200; ++trial) {
+    const int n = 3 + trial % 20;
+    std::vector<Vec2> star, convex;
+    for (int i = 0; i < n; ++i) {
+      const double a = 2 * kPi * (i + 0.5 + jitter(rng)) / n;
+      star.push_back(radius(rng) * unit(a));
+      convex.push_back(unit(2 * kPi * i / n));
+    }
+    EXPECT_EQ(polygon_defect(star), std::nullopt) << "trial " << trial;
+    std::reverse(star.begin(), star.end());
+    EXPECT_EQ(polygon_defect(star), std::nullopt) << "trial " << trial << " reversed";
+    if (n >= 4) {
+      const int i = trial % n;
+      std::swap(convex[i], convex[(i + 1) % n]);
+      const auto defect = polygon_defect(convex);
+      ASSERT_TRUE(defect.has_value()) << "trial " << trial;
+      EXPECT_NE(defect->find("simple polygon"), std::string::npos) << *defect;
+    }
+  }
+}
+
+TEST(PolygonDefect, DegenerateOutlinesAreNamed) {
+  auto defect = [](std::vector<Vec2> pts) { return polygon_defect(pts).value_or("simple"); };
+  EXPECT_EQ(defect(ell().points), "simple");
+  EXPECT_EQ(defect(reversed(ell()).points), "simple");
+  EXPECT_NE(defect({{0, 0}, {1, 0}}).find("at least 3"), std::string::npos);
+  EXPECT_NE(defect({{0, 0}, {1, 1}, {2, 2}}).find("enclose an area"), std::string::npos);
+  EXPECT_NE(defect({{0, 0}, {1, 0}, {1, 0}, {0, 1}}).find("repeat a point"), std::string::npos);
+  // Touching itself at a vertex: point 4 lies on edge 0.
+  EXPECT_NE(defect({{0, 0}, {2, 0}, {2, 2}, {1, 2}, {1, 0}, {0, 1}}).find("simple polygon"), std::string::npos);
+  // A spike folding back along its own edge.
+  EXPECT_NE(defect({{0, 0}, {2, 0}, {1, 0}, {1, 1}}).find("simple polygon"), std::string::npos);
+  std::vector<Vec2> many;
+  for (std::size_t i = 0; i <= kMaxPolygonPoints; ++i) many.push_back(unit(2 * kPi * double(i) / 10001.0));
+  EXPECT_NE(defect(many).find("at most"), std::string::npos);
+  EXPECT_NE(defect({{0, 0}, {1, 0}, {0, std::nan("")}}).find("finite"), std::string::npos);
 }
 
 }  // namespace

@@ -613,6 +613,15 @@ TEST(ScenarioErrors, OutOfRange) {
   expect_config_error(f16, {"'camera.width'", "width x height_px is at most"});
   const fs::path f17 = tmp.write("s17.yaml", std::string(kArena) + "render: {grid_spacing: 1e-7}\n" + kOneRobot);
   expect_config_error(f17, {"render.grid_spacing", "at least 0.01 m"});
+  // The format says simple: a bow-tie's edges cross, a flat polygon has no inside.
+  const fs::path f18 = tmp.write("s18.yaml", std::string(kArena) +
+                                                 "obstacles: [{type: polygon, points: [[2, 2], [3, 3], [3, 2], [2, 3]]}]\n" +
+                                                 kOneRobot);
+  expect_config_error(f18, {"obstacles[0]", "points", "simple polygon", "edge 0", "edge 2"});
+  const fs::path f19 = tmp.write("s19.yaml", std::string(kArena) +
+                                                 "obstacles: [{type: polygon, points: [[2, 2], [3, 2], [4, 2]]}]\n" +
+                                                 kOneRobot);
+  expect_config_error(f19, {"obstacles[0]", "points", "enclose an area"});
 }
 
 TEST(ScenarioErrors, InvalidYamlSyntax) {

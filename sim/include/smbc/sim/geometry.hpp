@@ -12,6 +12,7 @@
 #pragma once
 
 #include <optional>
+#include <string>
 #include <variant>
 #include <vector>
 
@@ -44,8 +45,15 @@ struct Aabb {
   Vec2 max = Vec2::Zero();
 };
 
-// Throws std::invalid_argument naming the field: finite values, positive radius and size,
-// a polygon with at least 3 points.
+// A polygon has at most this many points: the simplicity check is quadratic in them.
+inline constexpr std::size_t kMaxPolygonPoints = 10000;
+
+// What makes `points` not a simple polygon (fewer than 3 or more than kMaxPolygonPoints points,
+// a value not finite, no area, a repeated point, two edges that cross or touch), or nullopt.
+std::optional<std::string> polygon_defect(const std::vector<Vec2>& points);
+
+// Throws core::InputError naming the field: finite values, positive radius and size, a simple
+// polygon (polygon_defect).
 void validate(const Shape& shape);
 
 // Distance along the ray origin + t * unit_dir (unit_dir of length 1) to the first boundary
