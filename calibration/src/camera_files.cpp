@@ -22,6 +22,7 @@
 #include "smbc/calibration/camera_model.hpp"
 #include "smbc/core/atomic_file.hpp"
 #include "smbc/core/input_error.hpp"
+#include "smbc/core/input_file.hpp"
 #include "smbc/core/yaml_reader.hpp"
 #include "smbc/core/format.hpp"
 
@@ -36,16 +37,7 @@ namespace fs = std::filesystem;
 
 [[noreturn]] void fail_file(const fs::path& file, const std::string& what) { core::fail_file(file.string(), what); }
 
-std::string read_text(const fs::path& file) {
-  std::error_code ec;
-  if (!fs::is_regular_file(file, ec)) fail_file(file, "cannot read calibration file");
-  std::ifstream in(file, std::ios::binary);
-  if (!in.is_open()) fail_file(file, "cannot read calibration file");
-  std::ostringstream s;
-  s << in.rdbuf();
-  if (in.bad()) fail_file(file, "cannot read calibration file");
-  return s.str();
-}
+std::string read_text(const fs::path& file) { return core::read_input_file(file, core::kMaxTextFileBytes); }
 
 // The checks of validate(Intrinsics), phrased with the file's keys. K is row-major 3x3.
 Intrinsics make_intrinsics(const fs::path& file, int width, int height, const std::array<double, 9>& K,

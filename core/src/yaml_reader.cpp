@@ -1,6 +1,7 @@
 #include "smbc/core/yaml_reader.hpp"
 
 #include "smbc/core/format.hpp"
+#include "smbc/core/input_file.hpp"
 
 #include <cmath>
 
@@ -8,13 +9,9 @@ namespace smbc::core {
 
 YAML::Node load_yaml_file(const std::filesystem::path& path) {
   const std::string file = path.string();
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) fail_file(file, "cannot read: no such file");
-  if (!std::filesystem::is_regular_file(path, ec)) fail_file(file, "cannot read: not a regular file");
+  const std::string text = read_input_file(path, kMaxTextFileBytes);
   try {
-    return YAML::LoadFile(file);
-  } catch (const YAML::BadFile&) {
-    fail_file(file, "cannot read");
+    return YAML::Load(text);
   } catch (const YAML::Exception& e) {
     fail_file(file, "not valid YAML: " + e.msg + " (line " + std::to_string(e.mark.line + 1) + ")");
   }

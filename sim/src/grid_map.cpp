@@ -4,8 +4,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
-#include <fstream>
-#include <iterator>
+#include <algorithm>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
@@ -15,6 +14,7 @@
 #include <vector>
 
 #include "smbc/core/format.hpp"
+#include "smbc/core/input_file.hpp"
 #include "smbc/core/yaml_reader.hpp"
 
 namespace smbc::sim {
@@ -39,8 +39,47 @@ double threshold(core::MapReader& r, const char* key, double fallback) {
   return v;
 }
 
-enum class MapMode { Trinary, Scale };
-constexpr core::Names<MapMode, 2> kMapModes({{{MapMode::Trinary, "trinary"}, {MapMode::Scale, "scale"}}});
+enum class MapMode { Trinary, Scale, Raw };
+constexpr core::Names<MapMode, 3> kMapModes(
+    {{{MapMode::Trinary, "trinary"}, {MapMode::Scale, "scale"}, {MapMode::Raw, "raw"}}});
+
+// Cells of a rotated map once resampled axis-aligned: its bounding box can be twice its area.
+constexpr double kMaxRotatedCells = 2.0 * static_cast<double>(core::kMaxInputImagePixels);
+
+// Step 5: the grid (origin at 0, 0) turned by yaw about its lower-left corner and moved to origin,
+// resampled onto an axis-aligned grid of the same resolution. An occupied cell marks the cells
+// under its centre, corners and edge midpoints: the obstacles keep their extent, give or take
+// slivers of a cell.
+core::OccupancyGrid rotated(const core::OccupancyGrid& src, double origin_x, double origin_y, double yaw,
+                            core::MapReader& r) {
+  const double res = src.resolution, c = std::cos(yaw), s = std::sin(yaw);
+  auto to_floor = [&](double u, double v) { return core::Vec2(origin_x + c * u - s * v, origin_y + s * u + c * v); };
+  const double w = src.width * res, h = src.height * res;
+  core::Vec2 lo = to_floor(0, 0), hi = lo;
+  for (const auto& p : {to_floor(w, 0), to_floor(0, h), to_floor(w, h)}) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  const double cols = std::ceil((hi.x() - lo.x()) / res), rows = std::ceil((hi.y() - lo.y()) / res);
+  if (cols * rows > kMaxRotatedCells)
+    r.fail("origin", "turned by its yaw, the map would be " + core::format_number(cols) + " x " +
+                         core::format_number(rows) + " cells; at most " + core::format_number(kMaxRotatedCells) +
+                         " are made");
+  core::OccupancyGrid out =
+      core::make_grid(lo.x(), lo.y(), res, static_cast<int>(cols), static_cast<int>(rows));
+  for (int row = 0; row < src.height; ++row)
+    for (int col = 0; col < src.width; ++col) {
+      if (!src.occupied(col, row)) continue;
+      for (double du : {0.0, 0.5, 1.0})
+        for (double dv : {0.0, 0.5, 1.0}) {
+          const core::Vec2 p = to_floor((col + du) * res, (row + dv) * res);
+          const int oc = std::clamp(out.col_of(p.x()), 0, out.width - 1);
+          const int orow = std::clamp(out.row_of(p.y()), 0, out.height - 1);
+          out.set(oc, orow, true);
+        }
+    }
+  return out;
+}
 
 }  // namespace
 
@@ -63,8 +102,6 @@ core::OccupancyGrid load_ros_map(const fs::path& yaml_file) {
   const double origin_x = core::as_number(origin[0], file, ok + "[0]");
   const double origin_y = core::as_number(origin[1], file, ok + "[1]");
   const double origin_yaw = core::as_number(origin[2], file, ok + "[2]");
-  if (origin_yaw != 0.0)
-    r.fail("origin", "rotated maps are not supported (yaw must be 0, got " + core::format_number(origin_yaw) + ")");
 
   const bool negate = negate_flag(r);
   const double occupied_thresh = threshold(r, "occupied_thresh", 0.65);
@@ -73,34 +110,47 @@ core::OccupancyGrid load_ros_map(const fs::path& yaml_file) {
     r.fail("free_thresh", "must not exceed occupied_thresh (" + core::format_number(occupied_thresh) + "), got " +
                               core::format_number(free_thresh));
 
-  // Both modes give the same occupied cells: scale differs from trinary only in the
-  // in-between (here free) cells and in reading alpha as unknown (here free too).
-  r.choice("mode", kMapModes, MapMode::Trinary);
+  // Trinary and scale give the same occupied cells: scale differs only in the in-between (here
+  // free) cells and in reading alpha as unknown (here free too).
+  const MapMode mode = r.choice("mode", kMapModes, MapMode::Trinary);
   r.done();
 
   // 2. The image, one value per pixel.
   const fs::path image_name = image_key;
   const fs::path image_path = image_name.is_absolute() ? image_name : yaml_file.parent_path() / image_name;
-  // Read the bytes here and decode them: cv::imread would log a missing file to stderr.
-  cv::Mat image;
-  {
-    std::ifstream in(image_path, std::ios::binary);
-    const std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    try {
-      if (!bytes.empty()) image = cv::imdecode(bytes, cv::IMREAD_UNCHANGED);
-    } catch (const cv::Exception&) {
-      image.release();
-    }
+  // Read the bytes here and decode them: cv::imread would log a missing file to stderr. The size in
+  // the header is checked before the pixels are decoded.
+  const std::string where = "image '" + image_path.string() + "'";
+  std::string bytes;
+  try {
+    bytes = core::read_input_file(image_path, core::kMaxImageFileBytes);
+  } catch (const core::InputError& e) {
+    r.fail("image", "cannot read " + where + ": " + e.problem());
   }
-  if (image.empty()) r.fail("image", "cannot read image '" + image_path.string() + "'");
+  const core::ImageSize header = core::image_header_size(bytes);
+  if (static_cast<double>(header.width) * static_cast<double>(header.height) >
+      static_cast<double>(core::kMaxInputImagePixels))
+    r.fail("image", where + " is " + std::to_string(header.width) + " x " + std::to_string(header.height) +
+                        " px; at most " + std::to_string(core::kMaxInputImagePixels) + " px are read");
+  cv::Mat image;
+  try {
+    if (!bytes.empty())
+      image = cv::imdecode(cv::Mat(1, static_cast<int>(bytes.size()), CV_8U, bytes.data()), cv::IMREAD_UNCHANGED);
+  } catch (const cv::Exception&) {
+    image.release();
+  }
+  if (image.empty()) r.fail("image", "cannot read " + where + ": not an image OpenCV decodes");
+  if (static_cast<double>(image.total()) > static_cast<double>(core::kMaxInputImagePixels))
+    r.fail("image", where + " is " + std::to_string(image.cols) + " x " + std::to_string(image.rows) + " px; at most " +
+                        std::to_string(core::kMaxInputImagePixels) + " px are read");
   if (image.depth() != CV_8U) r.fail("image", "image '" + image_path.string() + "' must have 8 bits per channel");
   const int channels = image.channels();
   const int colour_channels = channels == 4 ? 3 : channels == 2 ? 1 : channels;
 
   // 3 and 4. Threshold, flipping the rows.
   core::OccupancyGrid grid;
-  grid.origin_x = origin_x;
-  grid.origin_y = origin_y;
+  grid.origin_x = origin_yaw == 0.0 ? origin_x : 0.0;
+  grid.origin_y = origin_yaw == 0.0 ? origin_y : 0.0;
   grid.resolution = resolution;
   grid.width = image.cols;
   grid.height = image.rows;
@@ -112,11 +162,15 @@ core::OccupancyGrid load_ros_map(const fs::path& yaml_file) {
       int sum = 0;
       for (int k = 0; k < colour_channels; ++k) sum += px[c * channels + k];
       const double value = static_cast<double>(sum) / colour_channels;
-      const double p = negate ? value / 255.0 : (255.0 - value) / 255.0;
+      // Raw: the value is the occupancy in percent, above 100 unknown; negate does not apply.
+      const double p = mode == MapMode::Raw ? (std::round(value) <= 100.0 ? std::round(value) / 100.0 : 0.0)
+                       : negate         ? value / 255.0
+                                        : (255.0 - value) / 255.0;
       grid.set(c, grid_row, p > occupied_thresh);
     }
   }
-  return grid;
+  if (origin_yaw == 0.0) return grid;
+  return rotated(grid, origin_x, origin_y, origin_yaw, r);
 }
 
 }  // namespace smbc::sim

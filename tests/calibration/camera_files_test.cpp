@@ -250,8 +250,9 @@ TEST_F(CameraFiles, LoadErrorsNameTheFileAndTheKey) {
     EXPECT_EQ(e, "") << "unknown keys are ignored, as OpenCV's own readers do";
   }
   const fs::path missing = temp("does_not_exist.yaml");
-  EXPECT_EQ(input_error_of([&] { load_camera_yaml(missing); }), missing.string() + ": cannot read calibration file");
-  EXPECT_EQ(input_error_of([&] { load_camera_yaml(dir_); }), dir_.string() + ": cannot read calibration file");
+  EXPECT_EQ(input_error_of([&] { load_camera_yaml(missing); }), missing.string() + ": cannot read: no such file");
+  EXPECT_EQ(input_error_of([&] { load_camera_yaml(dir_); }),
+            dir_.string() + ": cannot read: a folder, not a regular file");
   const fs::path garbage = write("garbage.yaml", "%YAML:1.0\n---\ncamera_matrix: [ 1, 2\n");
   EXPECT_NE(
       input_error_of([&] { load_camera_yaml(garbage); }).find(garbage.string() + ": cannot parse calibration file"),

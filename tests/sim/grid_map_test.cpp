@@ -3,6 +3,10 @@
 #include "smbc/core/input_error.hpp"
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
+
+#include <algorithm>
+#include <cmath>
 
 #include <cstdint>
 #include <filesystem>
@@ -206,13 +210,11 @@ TEST_F(GridMapTest, ErrorsNameFileAndKey) {
   EXPECT_EQ(error_of(y), y.string() + ": key 'resolution': must be a finite number, got '.inf'");
 
   y = write_yaml("e.yaml", "image: missing.pgm\nresolution: 0.1\norigin: [0, 0, 0]\n");
-  EXPECT_EQ(error_of(y), y.string() + ": key 'image': cannot read image '" + (dir_ / "maps" / "missing.pgm").string() + "'");
+  EXPECT_EQ(error_of(y), y.string() + ": key 'image': cannot read image '" + (dir_ / "maps" / "missing.pgm").string() +
+                            "': cannot read: no such file");
 
   y = write_yaml("e.yaml", "resolution: 0.1\norigin: [0, 0, 0]\n");
   EXPECT_EQ(error_of(y), y.string() + ": key 'image': is required");
-
-  y = write_yaml("e.yaml", "image: a.pgm\nresolution: 0.1\norigin: [0, 0, 0.5]\n");
-  EXPECT_EQ(error_of(y), y.string() + ": key 'origin': rotated maps are not supported (yaw must be 0, got 0.5)");
 
   y = write_yaml("e.yaml", "image: a.pgm\nresolution: 0.1\norigin: [0, 0]\n");
   EXPECT_EQ(error_of(y), y.string() + ": key 'origin': must be a sequence [x, y, yaw], got 2 items");
@@ -232,8 +234,8 @@ TEST_F(GridMapTest, ErrorsNameFileAndKey) {
   y = write_yaml("e.yaml", base + "resolution: 0.1\nnegate: 2\n");
   EXPECT_EQ(error_of(y), y.string() + ": key 'negate': must be 0 or 1, got '2'");
 
-  y = write_yaml("e.yaml", base + "resolution: 0.1\nmode: raw\n");
-  EXPECT_EQ(error_of(y), y.string() + ": key 'mode': must be trinary or scale, got 'raw'");
+  y = write_yaml("e.yaml", base + "resolution: 0.1\nmode: rare\n");
+  EXPECT_EQ(error_of(y), y.string() + ": key 'mode': must be trinary, scale or raw, got 'rare'");
 
   y = write_yaml("e.yaml", "image: [a, b\n");
   const std::string parse = error_of(y);
@@ -250,7 +252,76 @@ TEST_F(GridMapTest, ErrorsNameFileAndKey) {
   // Not an image at all.
   std::ofstream(dir_ / "maps" / "junk.pgm") << "not an image";
   y = write_yaml("e.yaml", "image: junk.pgm\nresolution: 0.1\norigin: [0, 0, 0]\n");
-  EXPECT_EQ(error_of(y), y.string() + ": key 'image': cannot read image '" + (dir_ / "maps" / "junk.pgm").string() + "'");
+  EXPECT_EQ(error_of(y), y.string() + ": key 'image': cannot read image '" + (dir_ / "maps" / "junk.pgm").string() +
+                            "': not an image OpenCV decodes");
+
+  // Not a regular file: a folder, a FIFO (reading it would block).
+  fs::create_directory(dir_ / "maps" / "folder.pgm");
+  y = write_yaml("e.yaml", "image: folder.pgm\nresolution: 0.1\norigin: [0, 0, 0]\n");
+  EXPECT_NE(error_of(y).find("key 'image': cannot read image"), std::string::npos) << error_of(y);
+  EXPECT_NE(error_of(y).find("a folder, not a regular file"), std::string::npos) << error_of(y);
+  ASSERT_EQ(::mkfifo((dir_ / "maps" / "fifo.pgm").c_str(), 0600), 0);
+  y = write_yaml("e.yaml", "image: fifo.pgm\nresolution: 0.1\norigin: [0, 0, 0]\n");
+  EXPECT_NE(error_of(y).find("a FIFO, not a regular file"), std::string::npos) << error_of(y);
+  y = write_yaml("e.yaml", "image: /dev/zero\nresolution: 0.1\norigin: [0, 0, 0]\n");
+  EXPECT_NE(error_of(y).find("a character device, not a regular file"), std::string::npos) << error_of(y);
+
+  // A header that promises more pixels than are read is refused before decoding: a 12-byte file.
+  std::ofstream(dir_ / "maps" / "huge.pgm") << "P5 200000 200000 255\n";
+  y = write_yaml("e.yaml", "image: huge.pgm\nresolution: 0.1\norigin: [0, 0, 0]\n");
+  EXPECT_NE(error_of(y).find("is 200000 x 200000 px; at most 100000000 px are read"), std::string::npos)
+      << error_of(y);
+}
+
+// map_server's raw mode: the pixel value is the occupancy in percent; over 100 is unknown (free
+// here), and negate does not apply.
+TEST_F(GridMapTest, RawModeReadsPercentages) {
+  Image img{4, 1, 1, {0, 65, 66, 255}};
+  write_pgm(dir_ / "maps" / "raw.pgm", img);
+  for (const char* negate : {"0", "1"}) {
+    const auto g = load_ros_map(write_yaml(
+        "raw.yaml", std::string("image: raw.pgm\nmode: raw\nresolution: 1\norigin: [0, 0, 0]\nnegate: ") + negate + "\n"));
+    EXPECT_FALSE(g.occupied(0, 0)) << "negate " << negate;
+    EXPECT_FALSE(g.occupied(1, 0)) << "65 % is not above occupied_thresh 0.65";
+    EXPECT_TRUE(g.occupied(2, 0));
+    EXPECT_FALSE(g.occupied(3, 0)) << "255 is unknown";
+  }
+}
+
+// A yaw turns the map about its origin: every occupied pixel's centre, turned, lands in an
+// occupied cell, and every occupied cell lies within a cell's diagonal of some turned occupied
+// pixel centre; the free space between stays free.
+TEST_F(GridMapTest, OriginYawTurnsTheMapAboutItsOrigin) {
+  std::mt19937 rng(3);
+  for (int trial = 0; trial < 12; ++trial) {
+    Image img{9, 7, 1, std::vector<std::uint8_t>(63, 255)};
+    for (auto& px : img.data) px = rng() % 5 == 0 ? 0 : 255;
+    write_pgm(dir_ / "maps" / "t.pgm", img);
+    const double yaw = -3.0 + 0.5 * trial, res = 0.1, ox = 1.5, oy = -0.5;
+    const auto g = load_ros_map(write_yaml("t.yaml", "image: t.pgm\nresolution: 0.1\norigin: [1.5, -0.5, " +
+                                                         std::to_string(yaw) + "]\n"));
+    std::vector<core::Vec2> centres;
+    for (int r = 0; r < img.height; ++r)
+      for (int c = 0; c < img.width; ++c) {
+        if (img.data[static_cast<std::size_t>(r * img.width + c)] != 0) continue;
+        const double u = (c + 0.5) * res, v = (img.height - 1 - r + 0.5) * res;
+        const core::Vec2 p(ox + std::cos(yaw) * u - std::sin(yaw) * v, oy + std::sin(yaw) * u + std::cos(yaw) * v);
+        centres.push_back(p);
+        EXPECT_TRUE(g.occupied(g.col_of(p.x()), g.row_of(p.y()))) << "trial " << trial;
+      }
+    int occupied = 0;
+    for (int r = 0; r < g.height; ++r)
+      for (int c = 0; c < g.width; ++c) {
+        if (!g.occupied(c, r)) continue;
+        ++occupied;
+        const core::Vec2 centre = g.corner(c, r) + core::Vec2(res / 2, res / 2);
+        double nearest = 1e9;
+        for (const auto& q : centres) nearest = std::min(nearest, (q - centre).norm());
+        EXPECT_LE(nearest, res * std::sqrt(2.0) + 1e-9) << "trial " << trial;
+      }
+    EXPECT_GE(occupied, static_cast<int>(centres.size()));
+    EXPECT_LE(g.width * res, (img.width + img.height) * res + res);
+  }
 }
 
 TEST_F(GridMapTest, NegateAcceptsBooleans) {

@@ -17,7 +17,8 @@
 
 namespace smbc::core {
 
-// Parses a YAML file; a missing file, a folder or a syntax error is an InputError naming `file`.
+// Parses a YAML file; a missing file, one that is not a regular file or larger than
+// kMaxTextFileBytes (input_file.hpp), or a syntax error is an InputError naming `file`.
 YAML::Node load_yaml_file(const std::filesystem::path& file);
 
 // "key[i]"
