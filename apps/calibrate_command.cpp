@@ -9,6 +9,7 @@
 #include <iomanip>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <memory>
 #include <optional>
 #include <opencv2/highgui.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -17,6 +18,7 @@
 
 #include "smbc/core/input_error.hpp"
 #include "smbc/core/atomic_file.hpp"
+#include "smbc/core/input_file.hpp"
 #include "smbc/core/progress.hpp"
 #include "smbc/calibration/floor_pose.hpp"
 #include "smbc/calibration/intrinsics.hpp"
@@ -44,9 +46,25 @@ bool is_image(const fs::path& p) {
   return e == ".png" || e == ".jpg" || e == ".jpeg" || e == ".bmp" || e == ".tif" || e == ".tiff" || e == ".pgm";
 }
 
+// Checked as a file and on its header's size before it is decoded (core/input_file.hpp).
 cv::Mat read_image(const fs::path& p, const char* arg) {
-  cv::Mat img = cv::imread(p.string(), cv::IMREAD_COLOR);
+  std::string bytes;
+  try {
+    bytes = core::read_input_file(p, core::kMaxImageFileBytes);
+  } catch (const core::InputError& e) {
+    core::fail_argument(arg, "'" + p.string() + "': " + e.problem());
+  }
+  const core::ImageSize header = core::image_header_size(bytes);
+  if (const auto big = core::image_size_problem(header.width, header.height))
+    core::fail_argument(arg, "'" + p.string() + "' " + *big);
+  cv::Mat img;
+  try {
+    img = cv::imdecode(cv::Mat(1, static_cast<int>(bytes.size()), CV_8U, bytes.data()), cv::IMREAD_COLOR);
+  } catch (const cv::Exception&) {
+    img.release();
+  }
   if (img.empty()) core::fail_argument(arg, "'" + p.string() + "' is not a readable image");
+  if (const auto big = core::image_size_problem(img.cols, img.rows)) core::fail_argument(arg, "'" + p.string() + "' " + *big);
   return img;
 }
 
@@ -97,8 +115,14 @@ nlohmann::ordered_json report_json(const IntrinsicsOptions& o, const calibration
   return j;
 }
 
+const std::vector<std::string> kReportFiles = {"report.txt", "report.json", "coverage.png", "undistorted.png"};
+
 void run_intrinsics(const IntrinsicsOptions& o) {
-  // --images / --video / --camera (exactly one), --model: checked by CLI11.
+  // --images / --video / --camera (exactly one), --model: checked by CLI11. Every output can be
+  // written, checked before any view is read: they are committed together at the end.
+  core::check_output_file(o.out, "--out");
+  if (!o.camera_info.empty()) core::check_output_file(o.camera_info, "--camera-info");
+  if (!o.report.empty()) core::check_output_dir(o.report, kReportFiles, "--report");
   calibration::BoardSpec board;
   try {
     board = calibration::parse_board(o.board);
@@ -136,9 +160,7 @@ void run_intrinsics(const IntrinsicsOptions& o) {
     std::sort(files.begin(), files.end());
     if (files.empty()) core::fail_argument("--images", "no images in '" + o.src.images + "'");
     for (const auto& f : files) {
-      const cv::Mat img = cv::imread(f.string(), cv::IMREAD_COLOR);
-      if (img.empty()) core::fail_argument("--images", "'" + f.string() + "' is not a readable image");
-      add(img, f.filename().string());
+      add(read_image(f, "--images"), f.filename().string());
     }
   } else if (!o.src.video.empty()) {
     io::FrameSource video(io::parse_source(o.src.video, "--video"), {}, "--video");
@@ -197,8 +219,6 @@ void run_intrinsics(const IntrinsicsOptions& o) {
   } catch (const std::exception& e) {  // too few views, inconsistent views: the input's fault
     core::fail_input(e.what());
   }
-  calibration::save_calibration_yaml({r.intrinsics, std::nullopt, r.rms}, o.out);
-  if (!o.camera_info.empty()) calibration::save_camera_info(r.intrinsics, o.camera_info);
 
   const std::string few_views = "fewer than 10 views; the standard deviations above say how far to trust it";
   std::vector<std::string> warnings;  // report.json's; the text says the same in its own places
@@ -228,21 +248,31 @@ void run_intrinsics(const IntrinsicsOptions& o) {
   for (std::size_t i = 0; i < r.used.size(); ++i) rep << "\n  " << r.used[i] << " " << r.view_errors[i];
   if (r.used.size() < 10) rep << "\nwarning: " << few_views;
   rep << "\nwrote " << o.out << (o.camera_info.empty() ? "" : " and " + o.camera_info) << "\n";
-  std::cout << rep.str();
+  // The set appears whole or not at all: every file is written, then all are committed together.
+  std::vector<std::unique_ptr<AtomicFile>> files;
+  auto add_file = [&](const fs::path& path, const std::string& bytes) {
+    files.push_back(std::make_unique<AtomicFile>(path));
+    files.back()->stream().write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  };
+  add_file(o.out, calibration::calibration_yaml_text({r.intrinsics, std::nullopt, r.rms}));
+  if (!o.camera_info.empty()) add_file(o.camera_info, calibration::camera_info_text(r.intrinsics));
   if (!o.report.empty()) {
     make_output_dir(o.report, "--report");
-    // The set appears whole or not at all: every file is written, then all are committed together.
-    AtomicFile txt(fs::path(o.report) / "report.txt"), json(fs::path(o.report) / "report.json");
-    txt.stream() << rep.str();
-    json.stream() << report_json(o, r, views.size(), missed, warnings).dump(2) << "\n";
-    std::vector<uchar> cov, und;
-    cv::imencode(".png", calibration::coverage_image(views, size), cov);
-    cv::imencode(".png", calibration::undistortion_preview(first, r), und);
-    AtomicFile c(fs::path(o.report) / "coverage.png"), u(fs::path(o.report) / "undistorted.png");
-    c.stream().write(reinterpret_cast<const char*>(cov.data()), static_cast<std::streamsize>(cov.size()));
-    u.stream().write(reinterpret_cast<const char*>(und.data()), static_cast<std::streamsize>(und.size()));
-    AtomicFile::commit_all({&txt, &json, &c, &u});
+    auto png = [](const cv::Mat& img) {
+      std::vector<uchar> buf;
+      cv::imencode(".png", img, buf);
+      return std::string(buf.begin(), buf.end());
+    };
+    const fs::path dir = o.report;
+    add_file(dir / kReportFiles[0], rep.str());
+    add_file(dir / kReportFiles[1], report_json(o, r, views.size(), missed, warnings).dump(2) + "\n");
+    add_file(dir / kReportFiles[2], png(calibration::coverage_image(views, size)));
+    add_file(dir / kReportFiles[3], png(calibration::undistortion_preview(first, r)));
   }
+  std::vector<AtomicFile*> all;
+  for (auto& f : files) all.push_back(f.get());
+  AtomicFile::commit_all(all);
+  std::cout << rep.str();
 }
 
 // ---- floor and check -------------------------------------------------------------------------
@@ -321,6 +351,7 @@ std::string ids(const std::vector<int>& v) {
 }
 
 void run_floor(const FloorOptions& o) {
+  core::check_output_file(o.out, "--out");
   const calibration::CalibrationFile cal = read_calibration(o.calib);
   std::vector<calibration::FloorCorrespondence> pts;
   std::vector<int> missing;

@@ -305,6 +305,10 @@ Intrinsics load_camera_info(const fs::path& file) {
 }
 
 void save_camera_info(const Intrinsics& k, const fs::path& file, const std::string& camera_name) {
+  core::write_file_atomically(file, camera_info_text(k, camera_name));
+}
+
+std::string camera_info_text(const Intrinsics& k, const std::string& camera_name) {
   validate(k);
   const auto matrix = [](YAML::Emitter& out, const char* key, int rows, int cols, const std::vector<double>& data) {
     out << YAML::Key << key << YAML::Value << YAML::BeginMap;
@@ -325,8 +329,8 @@ void save_camera_info(const Intrinsics& k, const fs::path& file, const std::stri
   matrix(out, "rectification_matrix", 3, 3, {1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0});
   matrix(out, "projection_matrix", 3, 4, {k.fx, 0.0, k.cx, 0.0, 0.0, k.fy, k.cy, 0.0, 0.0, 0.0, 1.0, 0.0});
   out << YAML::EndMap;
-  if (!out.good()) fail_file(file, "cannot write calibration file: " + out.GetLastError());
-  core::write_file_atomically(file, std::string(out.c_str()) + "\n");
+  if (!out.good()) throw std::runtime_error("cannot write camera_info: " + out.GetLastError());
+  return std::string(out.c_str()) + "\n";
 }
 
 }  // namespace smbc::calibration

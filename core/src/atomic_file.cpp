@@ -72,6 +72,29 @@ void check_output_targets(const std::filesystem::path& dir, const std::vector<st
   }
 }
 
+void check_output_file(const std::filesystem::path& file, const std::string& argument) {
+  std::error_code ec;
+  const std::filesystem::path parent = file.parent_path().empty() ? "." : file.parent_path();
+  if (!std::filesystem::is_directory(parent, ec))
+    fail_argument(argument, "cannot write '" + file.string() + "': folder '" + parent.string() + "' does not exist");
+  if (::access(parent.c_str(), W_OK) != 0)
+    fail_argument(argument, "cannot write '" + file.string() + "': folder '" + parent.string() + "' is not writable");
+  check_output_targets(parent, {file.filename().string()}, argument);
+}
+
+void check_output_dir(const std::filesystem::path& dir, const std::vector<std::string>& names,
+                      const std::string& argument) {
+  std::error_code ec;
+  std::filesystem::path existing = dir;
+  while (!existing.empty() && !std::filesystem::exists(existing, ec)) existing = existing.parent_path();
+  if (existing.empty()) existing = ".";
+  if (!std::filesystem::is_directory(existing, ec))
+    fail_argument(argument, "cannot create folder '" + dir.string() + "': '" + existing.string() + "' is not a folder");
+  if (::access(existing.c_str(), W_OK) != 0)
+    fail_argument(argument, "cannot create folder '" + dir.string() + "': '" + existing.string() + "' is not writable");
+  if (existing == dir) check_output_targets(dir, names, argument);
+}
+
 std::string file_name_of(const std::string& name) {
   std::string f;
   for (char c : name) f += (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.') ? c : '_';

@@ -72,4 +72,11 @@ ImageSize image_header_size(const std::string& b) {
   return {};
 }
 
+std::optional<std::string> image_size_problem(std::uint64_t width, std::uint64_t height) {
+  if (static_cast<double>(width) * static_cast<double>(height) <= static_cast<double>(kMaxInputImagePixels))
+    return std::nullopt;
+  return "is " + std::to_string(width) + " x " + std::to_string(height) + " px; at most " +
+         std::to_string(kMaxInputImagePixels) + " px are read";
+}
+
 }  // namespace smbc::core

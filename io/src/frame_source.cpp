@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <limits>
 #include <condition_variable>
 #include <mutex>
 #include <cmath>
@@ -11,6 +12,7 @@
 #include <opencv2/videoio.hpp>
 #include <regex>
 
+#include "smbc/core/input_file.hpp"
 #include "smbc/core/input_error.hpp"
 
 namespace smbc::io {
@@ -81,6 +83,14 @@ class QuietStderr {
 FrameSource::FrameSource(const SourceSpec& spec, const CaptureParams& params, const std::string& arg)
     : spec_(spec), params_(params), cap_(std::make_unique<Capture>()) {
   cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_ERROR);
+  // A path (not a URL) must be a regular file: a FIFO would block, a folder is "no such video".
+  if (spec.kind == SourceKind::File && spec.text.find("://") == std::string::npos) {
+    try {
+      core::check_input_file(spec.text, std::numeric_limits<std::uintmax_t>::max());
+    } catch (const core::InputError& e) {
+      core::fail_argument(arg, "'" + spec.text + "': " + e.problem());
+    }
+  }
   std::optional<QuietStderr> quiet(std::in_place);
   cv::VideoCapture& cap = cap_->cap;
   bool ok = false;

@@ -128,10 +128,7 @@ core::OccupancyGrid load_ros_map(const fs::path& yaml_file) {
     r.fail("image", "cannot read " + where + ": " + e.problem());
   }
   const core::ImageSize header = core::image_header_size(bytes);
-  if (static_cast<double>(header.width) * static_cast<double>(header.height) >
-      static_cast<double>(core::kMaxInputImagePixels))
-    r.fail("image", where + " is " + std::to_string(header.width) + " x " + std::to_string(header.height) +
-                        " px; at most " + std::to_string(core::kMaxInputImagePixels) + " px are read");
+  if (const auto big = core::image_size_problem(header.width, header.height)) r.fail("image", where + " " + *big);
   cv::Mat image;
   try {
     if (!bytes.empty())
@@ -140,9 +137,7 @@ core::OccupancyGrid load_ros_map(const fs::path& yaml_file) {
     image.release();
   }
   if (image.empty()) r.fail("image", "cannot read " + where + ": not an image OpenCV decodes");
-  if (static_cast<double>(image.total()) > static_cast<double>(core::kMaxInputImagePixels))
-    r.fail("image", where + " is " + std::to_string(image.cols) + " x " + std::to_string(image.rows) + " px; at most " +
-                        std::to_string(core::kMaxInputImagePixels) + " px are read");
+  if (const auto big = core::image_size_problem(image.cols, image.rows)) r.fail("image", where + " " + *big);
   if (image.depth() != CV_8U) r.fail("image", "image '" + image_path.string() + "' must have 8 bits per channel");
   const int channels = image.channels();
   const int colour_channels = channels == 4 ? 3 : channels == 2 ? 1 : channels;

@@ -344,16 +344,25 @@ TEST_F(CalibrateIntrinsics, ReportJsonNamesDroppedAndMissedViews) {
 
 // The report is one set: when one of its files cannot be replaced (a folder is in the way of
 // report.json), none is written, and no temporary is left.
-TEST_F(CalibrateIntrinsics, ReportSetIsWrittenWholeOrNotAtAll) {
+// Every output is checked before any view is read, and all are committed together: a --report or
+// --camera-info that cannot be written leaves no camera.yaml either.
+TEST_F(CalibrateIntrinsics, OutputsAreCheckedFirstAndWrittenAsOneSet) {
   TempDir d;
   const fs::path out = d.path() / "out.yaml", rep = d.path() / "rep";
   fs::create_directories(rep / "report.json");
-  const RunResult r = run(intrinsics_args(kLeft, out, "--report " + quote(rep)));
-  EXPECT_EQ(r.exit_code, 1) << "stdout: " << r.out << "\nstderr: " << r.err;
-  expect_one_error_line(r);
-  EXPECT_NE(r.err.find("report.json"), std::string::npos) << r.err;
+  RunResult r = run(intrinsics_args(kLeft, out, "--report " + quote(rep)));
+  expect_bad_input(r, out, {"--report", "report.json", "in the way"});
   EXPECT_EQ(entries(rep), std::vector<std::string>{"report.json"});
   EXPECT_TRUE(entries(rep / "report.json").empty());
+
+  r = run(intrinsics_args(kLeft, out, "--camera-info " + quote(d.path() / "none" / "info.yaml")));
+  expect_bad_input(r, out, {"--camera-info", "none", "does not exist"});
+  write_text(d.path() / "file", "x");
+  r = run(intrinsics_args(kLeft, out, "--report " + quote(d.path() / "file" / "rep")));
+  expect_bad_input(r, out, {"--report", "is not a folder"});
+  r = run(intrinsics_args(kLeft, d.path() / "none" / "out.yaml"));
+  expect_bad_input(r, d.path() / "none" / "out.yaml", {"--out", "does not exist"});
+  EXPECT_EQ(entries(d.path()), (std::vector<std::string>{"file", "rep"}));
 }
 
 // The left set as a video (MJPG, one view per frame): the same views, named by frame; the progress

@@ -122,5 +122,6 @@ std::string calibration_yaml_text(const CalibrationFile& calibration);
 // distortion_coefficients, rectification_matrix, projection_matrix): intrinsics only.
 Intrinsics load_camera_info(const std::filesystem::path& file);
 void save_camera_info(const Intrinsics& k, const std::filesystem::path& file, const std::string& camera_name = "smbc");
+std::string camera_info_text(const Intrinsics& k, const std::string& camera_name = "smbc");
 
 }  // namespace smbc::calibration

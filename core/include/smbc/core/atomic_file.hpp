@@ -52,6 +52,15 @@ std::string file_name_of(const std::string& name);
 void check_output_targets(const std::filesystem::path& dir, const std::vector<std::string>& names,
                           const std::string& argument = "--out");
 
+// Before any work: an AtomicFile can write `file`: its folder exists and is writable, and it is
+// absent or a regular file; else an InputError naming the argument.
+void check_output_file(const std::filesystem::path& file, const std::string& argument);
+
+// Before any work: make_output_dir can make `dir` (it is a folder, or the nearest existing path above
+// it is a writable folder) and `names` can be committed in it (check_output_targets).
+void check_output_dir(const std::filesystem::path& dir, const std::vector<std::string>& names,
+                      const std::string& argument = "--out");
+
 // Removes the entries of `dir` (files or folders) named as this project names its temporary
 // outputs, NAME.tmp.smbcPID or NAME.tmp.smbcPID.EXT, whose process PID no longer runs: what a run
 // killed by SIGKILL (or a crash) left behind. Another run still writing there keeps its files

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 
 namespace smbc::core {
@@ -29,5 +30,8 @@ struct ImageSize {
   std::uint64_t width = 0, height = 0;
 };
 ImageSize image_header_size(const std::string& bytes);
+// "is W x H px; at most N px are read" when the header or the decoded size is above
+// kMaxInputImagePixels, else nullopt.
+std::optional<std::string> image_size_problem(std::uint64_t width, std::uint64_t height);
 
 }  // namespace smbc::core
