@@ -1,6 +1,7 @@
 // smbc: the command line. Thin: parse, wire, report. Exit codes: 0 done, 2 bad input
 // (arguments or files), 1 runtime failure, 128 + the signal for an interrupted run. Errors print one line: "smbc: error: ...".
 #include <CLI/CLI.hpp>
+#include <cstdlib>
 #include <iostream>
 
 #include "calibrate_command.hpp"
@@ -11,6 +12,9 @@
 #include "smbc/core/input_error.hpp"
 
 int main(int argc, char** argv) {
+  // FFmpeg reports each damaged packet of a video on stderr ("[h264 @ 0x...] error while decoding
+  // MB"); the run says in its own words what it read. AV_LOG_QUIET, unless the user asks for more.
+  ::setenv("OPENCV_FFMPEG_LOGLEVEL", "-8", 0);
   CLI::App app{"smbc: sliding-mode behaviour control for differential-drive robots"};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("smbc ") + SMBC_VERSION);

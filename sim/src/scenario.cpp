@@ -118,6 +118,11 @@ Arena read_arena(const YAML::Node& node, const std::string& file, Arena a) {
   a.ymax = r.number("ymax", a.ymax);
   a.walls = r.boolean("walls", a.walls);
   r.done();
+  for (const auto& [key, v] : {std::pair{"xmin", a.xmin}, {"ymin", a.ymin}, {"xmax", a.xmax}, {"ymax", a.ymax}}) {
+    if (std::abs(v) > kMaxCoordinate)
+      r.fail(key, "must lie within +-" + core::format_number(kMaxCoordinate) + " m of the origin, got " +
+                      core::format_number(v));
+  }
   if (!(a.xmax > a.xmin)) r.fail("xmax", "must be greater than arena.xmin");
   if (!(a.ymax > a.ymin)) r.fail("ymax", "must be greater than arena.ymin");
   return a;

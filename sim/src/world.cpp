@@ -36,10 +36,21 @@ void validate(const World& world) {
   if (!std::isfinite(a.ymin) || !std::isfinite(a.ymax) || !(a.ymin < a.ymax))
     throw core::InputError::quantity("arena", "ymin must be less than ymax, got " + core::format_number(a.ymin) +
                                                   " and " + core::format_number(a.ymax));
+  auto within = [](const Vec2& p) { return p.cwiseAbs().maxCoeff() <= kMaxCoordinate; };
+  const std::string limit = "must lie within +-" + core::format_number(kMaxCoordinate) + " m of the origin";
+  if (!within({a.xmin, a.ymin}) || !within({a.xmax, a.ymax})) throw core::InputError::quantity("arena", limit);
   for (std::size_t i = 0; i < world.obstacles.size(); ++i)
-    with_prefix("obstacles[" + std::to_string(i) + "].", [&] { validate(world.obstacles[i]); });
+    with_prefix("obstacles[" + std::to_string(i) + "].", [&] {
+      validate(world.obstacles[i]);
+      const Aabb b = bounds(world.obstacles[i]);
+      if (!within(b.min) || !within(b.max)) throw core::InputError::quantity("shape", limit);
+    });
   for (std::size_t i = 0; i < world.moving.size(); ++i)
-    with_prefix("moving[" + std::to_string(i) + "].", [&] { validate(world.moving[i]); });
+    with_prefix("moving[" + std::to_string(i) + "].", [&] {
+      validate(world.moving[i]);
+      for (const auto& p : world.moving[i].path)
+        if (!within(p)) throw core::InputError::quantity("path", limit);
+    });
   for (std::size_t i = 0; i < world.grids.size(); ++i)
     with_prefix("grids[" + std::to_string(i) + "].", [&] { core::validate(world.grids[i]); });
 }

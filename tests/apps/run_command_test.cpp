@@ -460,4 +460,20 @@ TEST(RunErrors, BadInputGivesOneLineAndExit2) {
   EXPECT_FALSE(fs::exists(csv));
 }
 
+// A video damaged in the middle plays up to the damage; FFmpeg's own lines about the bad packets
+// ("[h264 @ 0x...] Invalid NAL unit size") do not reach stderr.
+TEST(RunBadInput, DamagedVideoPlaysWithoutLibraryChatter) {
+  TempDir tmp;
+  std::string mp4 = test::read_text(kSample / "doors.mp4");
+  ASSERT_GT(mp4.size(), 30300u);
+  for (std::size_t i = 0; i < 300; ++i) mp4[30000 + i] = static_cast<char>((i * 37) % 256);
+  const fs::path video = tmp.write("damaged.mp4", mp4), out = tmp.path() / "out";
+  const auto r = test::run("run --video " + quote(video.string()) + " --calib " +
+                           quote((kSample / "camera.yaml").string()) + " --config " +
+                           quote((kSample / "robots.yaml").string()) + " --no-overlay --out " + quote(out.string()));
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.err.find('['), std::string::npos) << r.err;
+  EXPECT_TRUE(fs::exists(out / "summary.json"));
+}
+
 }  // namespace

@@ -622,6 +622,12 @@ TEST(ScenarioErrors, OutOfRange) {
                                                  "obstacles: [{type: polygon, points: [[2, 2], [3, 2], [4, 2]]}]\n" +
                                                  kOneRobot);
   expect_config_error(f19, {"obstacles[0]", "points", "enclose an area"});
+  // Coordinates far enough out to lose the precision of contact tests.
+  const fs::path f20 = tmp.write("s20.yaml", "arena: {xmin: 0, ymin: 0, xmax: 1e300, ymax: 4}\n" + std::string(kOneRobot));
+  expect_config_error(f20, {"'arena.xmax'", "within +-1e+06 m", "1e+300"});
+  const fs::path f21 = tmp.write("s21.yaml", std::string(kArena) +
+                                                 "obstacles: [{type: circle, x: 2e6, y: 0, radius: 1}]\n" + kOneRobot);
+  expect_config_error(f21, {"obstacles[0]", "within +-1e+06 m"});
 }
 
 TEST(ScenarioErrors, InvalidYamlSyntax) {

@@ -23,6 +23,10 @@
 
 namespace smbc::sim {
 
+// Every coordinate of a world lies within +-kMaxCoordinate (m): beyond, squared distances lose
+// the precision that contact tests need, and near 1e154 they overflow.
+inline constexpr double kMaxCoordinate = 1e6;
+
 struct Arena {
   double xmin = 0.0, ymin = 0.0, xmax = 5.0, ymax = 5.0;  // m
   bool walls = true;  // the arena boundary is a wall for sensing and collision
