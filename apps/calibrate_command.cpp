@@ -170,7 +170,7 @@ void run_intrinsics(const IntrinsicsOptions& o) {
     if (count > 0) progress.emplace("calibrate " + fs::path(o.src.video).filename().string(), count, "frames");
     io::Frame f;
     for (int i = 0; video.read(f); ++i) {
-      if (i % std::max(1, o.every) == 0) add(f.image, "frame " + std::to_string(i));
+      if (i % o.every == 0) add(f.image, "frame " + std::to_string(i));
       if (progress) progress->update(static_cast<std::size_t>(i) + 1);
     }
   } else {
@@ -418,7 +418,7 @@ void add_calibrate_command(CLI::App& app) {
   in->add_option("--out", io->out, "Calibration file to write (OpenCV YAML)")->required();
   in->add_option("--model", io->model, "Lens model")->check(CLI::IsMember(models))->capture_default_str();
   in->add_option("--report", io->report, "Folder for report.txt, report.json, coverage.png, undistorted.png");
-  in->add_option("--every", io->every, "Video: use one frame in N")->capture_default_str();
+  in->add_option("--every", io->every, "Video: use one frame in N")->check(CLI::PositiveNumber)->capture_default_str();
   in->add_option("--views", io->views, "Camera: views to capture")->capture_default_str();
   in->add_flag("--show", io->show, "Camera: a window with the detection and the coverage so far");
   in->add_option("--camera-info", io->camera_info, "Also write the intrinsics as ROS camera_info YAML");

@@ -178,7 +178,11 @@ void Run::load() {
                                  std::to_string(source_->frame_size().height) + " but the calibration " + o_.calib +
                                  " is for " + std::to_string(k.width) + "x" + std::to_string(k.height));
   params_.nominal_dt = 1.0 / (source_->fps() > 0.0 ? source_->fps() : 30.0);
-  pipeline_ = std::make_unique<vision::Pipeline>(*camera_, params_, robots_);
+  try {
+    pipeline_ = std::make_unique<vision::Pipeline>(*camera_, params_, robots_);
+  } catch (const core::InputError& e) {  // a robot's entry: robots.yaml's key
+    throw e.located(o_.config);
+  }
   overlay_ = std::make_unique<vision::Overlay>(*camera_, robots_, params_.sensor);
   tally_.assign(robots_.size(), {});
 }

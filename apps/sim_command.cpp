@@ -53,6 +53,13 @@ RunOutcome run_and_write(const sim::Scenario& sc, const std::filesystem::path& d
                              const std::optional<ServeParams>& serve = std::nullopt);
 std::string run_line(const sim::Scenario& sc, const RunOutcome& run, const std::filesystem::path& dir);
 
+// The whole scenario, its vision: map included though only --camera runs the pipeline: a file
+// with a bad key is refused whatever the command does with it.
+void check_scenario(const sim::Scenario& sc) {
+  sim::validate_scenario(sc);
+  pipeline_params(sc, CameraLoopParams{});
+}
+
 // The options' counts and ranges are CLI11's (add_sim_command); what is left is to apply them.
 void run_sim(const SimOptions& o) {
   sim::Scenario sc = sim::load_scenario(o.scenario);
@@ -66,7 +73,7 @@ void run_sim(const SimOptions& o) {
     sc.robots[0].goal_from.argument = "--goal";
   }
   if (o.seed) sc.seed = static_cast<std::uint64_t>(*o.seed);
-  sim::validate_scenario(sc);
+  check_scenario(sc);
   std::optional<ServeParams> serve;
   if (!o.serve.pipeline.empty()) {
     serve = o.serve;
@@ -209,7 +216,10 @@ void run_compare(const std::vector<std::string>& files, const std::string& out, 
   const std::array kinds{control::ControllerKind::Smc, control::ControllerKind::PaperLiteral,
                          control::ControllerKind::PotentialField};
   std::vector<sim::Scenario> scenarios;
-  for (const auto& f : files) scenarios.push_back(sim::load_scenario(f));  // all valid before any run
+  for (const auto& f : files) {  // all valid before any run
+    scenarios.push_back(sim::load_scenario(f));
+    check_scenario(scenarios.back());
+  }
   // Run folders from the names, kept inside --out and unique: a second "doors" is "doors-2".
   std::vector<std::string> folders;
   for (const auto& sc : scenarios) {

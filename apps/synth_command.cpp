@@ -153,7 +153,6 @@ void run_synth(const SynthOptions& o) {
   world.stream() << relocated_scenario(o.scenario, dir);
   AtomicFile robots(dir / "robots.yaml");
   // The obstacle colours the pipeline needs to run on these frames (smbc run), unless the
-  // scenario's vision: map gives its own.
   // scenario's vision: map gives its own (checked first: it is written as it is). A world whose
   // obstacles the camera cannot tell from the floor gets no classes: robots.yaml must be given some.
   YAML::Node vision(YAML::NodeType::Map);
@@ -228,6 +227,14 @@ void run_tags(const TagsOptions& o) {
     if (id >= codes)
       core::fail_argument("--ids",
                           o.family + " has ids 0.." + std::to_string(codes - 1) + ", got " + std::to_string(id));
+  // Every page of a family has one size: checked once, before any is drawn.
+  const cv::Size2d page = calibration::tag_page_size({o.family, ids.front(), o.size_mm, o.dpi});
+  if (page.area() > calibration::kMaxTagPagePixels)
+    core::fail_argument("--size-mm", "a page of " + core::format_number(o.size_mm) + " mm at --dpi " +
+                                         std::to_string(o.dpi) + " is " + core::format_number(page.width, 7) + " x " +
+                                         core::format_number(page.height, 7) + " px; at most " +
+                                         core::format_number(calibration::kMaxTagPagePixels) +
+                                         " px are drawn (a smaller --size-mm or --dpi)");
   std::vector<std::string> names;
   for (int id : ids) {
     std::ostringstream name;

@@ -22,17 +22,43 @@ int tag_page_cell_px(int width_at_border, double size_mm, int dpi) {
   return std::max(1, static_cast<int>(std::lround(size_mm * px_per_mm / width_at_border)));
 }
 
-cv::Mat tag_page(const TagPageParams& p) {
+namespace {
+
+struct PageLayout {
+  int cell = 0, pattern = 0, margin = 0, text_h = 0;
+  double width = 0.0, height = 0.0;  // px, as doubles: computed before the page is known to fit
+};
+
+PageLayout layout(const TagPageParams& p, const TagImage& t) {
   if (!(p.size_mm > 0.0 && std::isfinite(p.size_mm)))
     throw std::invalid_argument("tag page: size_mm must be positive and finite");
   if (p.dpi <= 0) throw std::invalid_argument("tag page: dpi must be positive");
+  PageLayout l;
+  l.cell = tag_page_cell_px(t.width_at_border, p.size_mm, p.dpi);
+  l.pattern = (t.total_width + 2) * l.cell;  // with the quiet border
+  l.margin = std::max(40, l.cell);
+  l.text_h = std::max(40, p.dpi / 6);
+  l.width = static_cast<double>(l.pattern) + 2.0 * l.margin;
+  l.height = l.width + l.text_h;
+  return l;
+}
+
+}  // namespace
+
+cv::Size2d tag_page_size(const TagPageParams& p) {
+  const PageLayout l = layout(p, tag_image(p.family, p.id));
+  return {l.width, l.height};
+}
+
+cv::Mat tag_page(const TagPageParams& p) {
   const TagImage t = tag_image(p.family, p.id);
+  const auto [cell, pattern, margin, text_h, width, height] = layout(p, t);
+  if (width * height > kMaxTagPagePixels)
+    throw std::invalid_argument("tag page: " + std::to_string(width) + " x " + std::to_string(height) +
+                                " px is more than kMaxTagPagePixels");
   const double px_per_mm = p.dpi / kMmPerInch;
-  const int cell = tag_page_cell_px(t.width_at_border, p.size_mm, p.dpi);
   const double printed_mm = cell * t.width_at_border / px_per_mm;
-  const int pattern = (t.total_width + 2) * cell;  // with the quiet border
-  const int margin = std::max(40, cell), text_h = std::max(40, p.dpi / 6);
-  cv::Mat page(pattern + 2 * margin + text_h, pattern + 2 * margin, CV_8UC1, cv::Scalar(255));
+  cv::Mat page(static_cast<int>(height), static_cast<int>(width), CV_8UC1, cv::Scalar(255));
   for (int r = 0; r < t.total_width; ++r)
     for (int c = 0; c < t.total_width; ++c)
       if (t.at(r, c) == 0)

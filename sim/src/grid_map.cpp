@@ -43,6 +43,9 @@ enum class MapMode { Trinary, Scale, Raw };
 constexpr core::Names<MapMode, 3> kMapModes(
     {{{MapMode::Trinary, "trinary"}, {MapMode::Scale, "scale"}, {MapMode::Raw, "raw"}}});
 
+// m per cell: a micrometre. Finer is no floor a robot drives on, and cell indices lose precision.
+constexpr double kMinMapResolution = 1e-6;
+
 // Cells of a rotated map once resampled axis-aligned: its bounding box can be twice its area.
 constexpr double kMaxRotatedCells = 2.0 * static_cast<double>(core::kMaxInputImagePixels);
 
@@ -93,6 +96,9 @@ core::OccupancyGrid load_ros_map(const fs::path& yaml_file) {
 
   const double resolution = r.number("resolution");
   if (resolution <= 0.0) r.fail("resolution", "must be a positive number, got " + core::format_number(resolution));
+  if (resolution < kMinMapResolution)
+    r.fail("resolution", "must be at least " + core::format_number(kMinMapResolution) + " m, got " +
+                             core::format_number(resolution));
 
   const YAML::Node origin = r.node("origin");
   if (!origin.IsSequence() || origin.size() != 3)

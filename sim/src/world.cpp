@@ -46,13 +46,17 @@ void validate(const World& world) {
       if (!within(b.min) || !within(b.max)) throw core::InputError::quantity("shape", limit);
     });
   for (std::size_t i = 0; i < world.moving.size(); ++i)
-    with_prefix("moving[" + std::to_string(i) + "].", [&] {
+    with_prefix("moving_obstacles[" + std::to_string(i) + "].", [&] {
       validate(world.moving[i]);
       for (const auto& p : world.moving[i].path)
         if (!within(p)) throw core::InputError::quantity("path", limit);
     });
   for (std::size_t i = 0; i < world.grids.size(); ++i)
-    with_prefix("grids[" + std::to_string(i) + "].", [&] { core::validate(world.grids[i]); });
+    with_prefix("maps[" + std::to_string(i) + "].", [&] {
+      const core::OccupancyGrid& g = world.grids[i];
+      core::validate(g);
+      if (!within(g.corner(0, 0)) || !within(g.corner(g.width, g.height))) throw core::InputError::quantity("extent", limit);
+    });
 }
 
 WorldSnapshot::WorldSnapshot(const World& world, double t, std::span<const Circle> extra) : world_(&world) {

@@ -25,6 +25,12 @@ struct TagPageParams {
 // Pixels per cell of the page (step 1).
 int tag_page_cell_px(int width_at_border, double size_mm, int dpi);
 
+// The page's size in pixels (steps 1 to 3), computed without drawing it; inputs as for tag_page.
+cv::Size2d tag_page_size(const TagPageParams& p);
+
+// Pages are drawn in memory, one byte a pixel: a 1 m tag at 400 dpi is about this.
+inline constexpr double kMaxTagPagePixels = 250e6;
+
 // The page, 8-bit grey (CV_8UC1). Throws std::invalid_argument for an unknown family, an id out of
 // range, a size that is not positive and finite, or a dpi that is not positive.
 cv::Mat tag_page(const TagPageParams& p);
