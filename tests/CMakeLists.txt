@@ -70,3 +70,10 @@ foreach(module core control calibration vision sim io apps cli)
 endforeach()
 add_dependencies(smbc_apps_tests smbc)
 add_subdirectory(install)
+
+# The readers' mutation fuzzer (tests/fuzz/fuzz_readers.cpp): a short seeded run of every target
+# here; bench/README.md has the long one.
+add_executable(smbc_fuzz fuzz/fuzz_readers.cpp)
+target_link_libraries(smbc_fuzz PRIVATE smbc_cli smbc_warnings)
+add_test(NAME fuzz.readers COMMAND smbc_fuzz --source ${PROJECT_SOURCE_DIR} --iterations 1000 --seed 1)
+set_tests_properties(fuzz.readers PROPERTIES LABELS fuzz COST 400)

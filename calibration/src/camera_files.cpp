@@ -125,6 +125,8 @@ CalibrationFile load_calibration_yaml(const fs::path& file) {
     }
   } catch (const cv::Exception& e) {
     fail_file(file, "cannot parse calibration file: " + e.err);
+  } catch (const std::length_error&) {  // OpenCV's parser, given a damaged length or escape
+    fail_file(file, "cannot parse calibration file");
   }
 
   const int width = cv_positive_int(store, file, "image_width");

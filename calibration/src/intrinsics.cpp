@@ -310,8 +310,10 @@ BoardSpec parse_board(const std::string& text) {
       throw std::invalid_argument(where + name + " '" + std::string(s) + "' is not a number (expected " + format + ")");
     return v;
   };
+  // Sizes go to OpenCV as floats: below a micrometre they round to 0 there.
   auto positive = [&](double v, const char* name) {
     if (!(v > 0.0)) throw std::invalid_argument(where + name + " must be positive, got " + format_g(v));
+    if (v < 1e-6) throw std::invalid_argument(where + name + " must be at least 1e-06, got " + format_g(v));
   };
 
   switch (b.kind) {

@@ -415,51 +415,6 @@ robots:
             << summary["dropped_frames"] << " dropped, latency p50 " << summary["latency_ms"]["p50"] << " ms\n";
 }
 
-// Bad input: one line, exit 2, and no output folder.
-TEST(RunErrors, BadInputGivesOneLineAndExit2) {
-  TempDir tmp;
-  const std::string mp4 = test::read_text(kSample / "doors.mp4");
-  const fs::path empty = tmp.write("empty.mp4", ""), truncated = tmp.write("truncated.mp4", mp4.substr(0, mp4.size() / 3)),
-                 noise = tmp.write("noise.mp4", std::string(50000, '\x5a'));
-  const fs::path out = tmp.path() / "out";
-  const std::string calib = " --calib " + quote((kSample / "camera.yaml").string());
-  const std::string config = " --config " + quote((kSample / "robots.yaml").string());
-  const std::string rest = " --out " + quote(out.string());
-  struct Case {
-    std::string args, says;
-  };
-  const std::vector<Case> cases = {
-      {"run --video " + quote(empty.string()) + calib + config + rest, "--video: cannot decode"},
-      {"run --video " + quote(truncated.string()) + calib + config + rest, "--video:"},
-      {"run --video " + quote(noise.string()) + calib + config + rest, "--video: cannot decode"},
-      {"run --camera /dev/video99" + calib + config + rest, "--camera: cannot open /dev/video99"},
-      {"run --video " + quote(empty.string()) + " --calib " + quote((tmp.path() / "none.yaml").string()) + config + rest,
-       "--calib"},
-      {sample_args(out) + " --send tcp://x:1", "--send"},
-      {sample_args(out) + " --goal nobody:1,2", "--goal: no robot named 'nobody'"},
-      {sample_args(out) + " --goal agent:1", "--goal: expected NAME:x,y"},
-      {sample_args(out) + " --send " + quote("csv:" + (tmp.path() / "none/commands.csv").string()), "--send"},
-      {sample_args(out) + " --send " + quote("serial://" + empty.string()), "no robot has a line template"},
-      // A CSV sink in the new folder, then a sink refused: the folder goes, the CSV with it.
-      {sample_args(out) + " --send " + quote("csv:" + (out / "commands.csv").string()) + " --send " +
-           quote("serial://" + empty.string()),
-       "no robot has a line template"},
-  };
-  for (const auto& c : cases) {
-    const auto r = test::run(c.args);
-    EXPECT_EQ(r.exit_code, 2) << c.args << "\n" << r.err;
-    test::expect_one_error_line(r);
-    EXPECT_NE(r.err.find(c.says), std::string::npos) << r.err;
-    EXPECT_FALSE(fs::exists(out)) << c.args;
-  }
-  // --out cannot be made (it is a file): no sink has written anything either.
-  const fs::path csv = tmp.path() / "commands.csv";
-  const auto r = test::run(sample_args(empty) + " --send " + quote("csv:" + csv.string()));
-  EXPECT_EQ(r.exit_code, 2) << r.err;
-  EXPECT_NE(r.err.find("--out"), std::string::npos) << r.err;
-  EXPECT_FALSE(fs::exists(csv));
-}
-
 // A video damaged in the middle plays up to the damage; FFmpeg's own lines about the bad packets
 // ("[h264 @ 0x...] Invalid NAL unit size") do not reach stderr.
 TEST(RunBadInput, DamagedVideoPlaysWithoutLibraryChatter) {

@@ -482,38 +482,6 @@ void expect_bad_input(const RunResult& r, const fs::path& out, const std::vector
   EXPECT_TRUE(entries(out).empty()) << join(entries(out));
 }
 
-TEST(SynthCommand, BadArguments) {
-  struct Case {
-    std::string extra;
-    std::vector<std::string> needles;
-  };
-  const std::vector<Case> cases{
-      {"--size 12x12", {"--size"}},
-      {"--size abc", {"--size", "abc"}},
-      {"--size 640x", {"--size"}},
-      {"--size 9000x100", {"--size"}},
-      {"--fps 0", {"--fps"}},
-      {"--fps -5", {"--fps"}},
-      {"--fps 1000", {"--fps"}},
-      {"--fps nan", {"--fps"}},
-      {"--format gif", {"--format", "gif"}},
-      {"--duration -1", {"--duration"}},
-      {"--duration nan", {"--duration"}},
-      {"--controller pid", {"--controller", "pid"}},
-  };
-  for (std::size_t i = 0; i < cases.size(); ++i) {
-    const Case& c = cases[i];
-    SCOPED_TRACE(c.extra);
-    TempDir tmp;
-    // Into a new folder, or (every other case: each launch costs 0.3 s) an existing, empty one,
-    // which stays empty.
-    const fs::path o = tmp.path() / (i % 2 == 0 ? "out" : "existing");
-    if (i % 2 == 1) fs::create_directory(o);
-    expect_bad_input(run(synth_args(kDoors, o, "--duration 1 " + c.extra)), o, c.needles);
-    EXPECT_EQ(entries(tmp.path()).size(), fs::exists(o) ? 1u : 0u) << join(entries(tmp.path()));
-  }
-}
-
 // A small valid scenario with one part replaced, for the scenario errors.
 std::string small_scenario(const std::string& camera, const std::string& tag) {
   return "name: small\n"
@@ -543,34 +511,6 @@ TEST(SynthCommand, SmallScenarioRuns) {
   ASSERT_FALSE(gt.rows.empty());
   EXPECT_EQ(gt.rows[0][TAG_ID], 3.0);
   EXPECT_EQ(smbc::calibration::load_camera_yaml(o / "camera.yaml").intrinsics().width, 320);
-}
-
-TEST(SynthCommand, BadScenarios) {
-  struct Case {
-    std::string name, camera, tag;
-    std::vector<std::string> needles;
-  };
-  const std::vector<Case> cases{
-      {"tilt 95 deg", "{height: 2.0, tilt_deg: 95}", "", {"tilt"}},
-      {"tilt 90 deg", "{height: 2.0, tilt_deg: 90}", "", {"tilt"}},
-      {"tag larger than its robot", "", "{size: 0.3}", {"robots[0].tag"}},
-      {"unknown tag family", "", "{family: nope}", {"robots[0].tag", "nope"}},
-      {"tag id beyond the family", "", "{family: tag16h5, id: 30}", {"robots[0].tag"}},
-      {"unknown camera key", "{height: 2.0, focal: 3}", "", {"camera", "focal"}},
-      {"distortion of 4 values", "{distortion: [0, 0, 0, 0]}", "", {"camera.distortion"}},
-  };
-  for (const Case& c : cases) {
-    SCOPED_TRACE(c.name);
-    TempDir tmp;
-    const fs::path scen = tmp.path() / "bad.yaml";
-    write_text(scen, small_scenario(c.camera, c.tag));
-    const fs::path o = tmp.path() / "out";
-    const RunResult r = run(synth_args(scen, o, "--duration 1 --format png"));
-    std::vector<std::string> needles = c.needles;
-    needles.push_back(scen.string());  // the file is named
-    expect_bad_input(r, o, needles);
-    EXPECT_FALSE(fs::exists(o)) << "the output folder was made for a bad scenario";
-  }
 }
 
 TEST(SynthCommand, MissingScenarioFile) {
@@ -685,34 +625,8 @@ TEST(TagsCommand, DpiScalesTheImage) {
   EXPECT_NEAR(x1 - x0 + 1, 472, 2);
 }
 
-TEST(TagsCommand, BadArguments) {
-  struct Case {
-    std::string options;
-    std::vector<std::string> needles;
-  };
-  const std::vector<Case> cases{
-      {"--family nope --ids 0-2", {"--family", "nope"}},
-      {"--family tag36h11 --ids 9-3", {"--ids", "9-3"}},
-      {"--family tag16h5 --ids 0-700", {"--ids", "tag16h5"}},
-      {"--family tag16h5 --ids 30", {"--ids"}},
-      {"--family tag36h11 --ids 587", {"--ids"}},
-      {"--family tag36h11 --ids a-b", {"--ids"}},
-      {"--family tag36h11 --ids 1,,2", {"--ids"}},
-      {"--family tag36h11 --ids 0 --size-mm 0", {"--size-mm"}},
-      {"--family tag36h11 --ids 0 --dpi 10", {"--dpi"}},
-      {"--family tag36h11 --ids 0 --dpi 3000", {"--dpi"}},
-      {"--family tag36h11 --ids 0 --size-mm nan", {"--size-mm"}},
-      {"--family tag36h11 --ids 0 --size-mm 2001", {"--size-mm"}},
-  };
-  for (const Case& c : cases) {
-    SCOPED_TRACE(c.options);
-    TempDir tmp;
-    const fs::path o = tmp.path() / "tags";
-    const RunResult r = run(tags_args(c.options, o));
-    expect_bad_input(r, o, c.needles);
-    EXPECT_FALSE(fs::exists(o));
-  }
-  // tag16h5 has 30 codes: 0..29 are fine.
+// tag16h5 has 30 codes: 0..29 are fine (the bad ids are in tests/cli's catalogue).
+TEST(TagsCommand, TheLastIdOfAFamily) {
   TempDir tmp;
   const RunResult ok = run(tags_args("--family tag16h5 --ids 29 --size-mm 40", tmp.path() / "t"));
   EXPECT_EQ(ok.exit_code, 0) << ok.err;

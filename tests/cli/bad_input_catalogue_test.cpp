@@ -102,6 +102,11 @@ const std::string kRobot = "robots:\n  - {name: a, start: {x: 0.5, y: 0.5, yaw_d
 std::string scenario(const std::string& extra) { return kArena + extra + kRobot; }
 const std::string kMapYaml = "image: m.pgm\nresolution: 0.05\norigin: [0, 0, 0]\n";
 const std::string kPgm = "P5\n4 4\n255\n" + std::string(16, '\xff');
+// A scenario whose robot has the tag `tag`.
+std::string tagged(const std::string& tag) {
+  return kArena + "robots:\n  - {name: a, start: {x: 0.5, y: 0.5, yaw_deg: 0}, goal: {x: 3, y: 3}, tag: " + tag + "}\n";
+}
+
 // sim on one scenario file s.yaml holding `text`.
 Case sim_file(std::string name, const std::string& text, std::vector<std::string> says,
               std::vector<std::pair<std::string, std::string>> more = {}) {
@@ -360,6 +365,23 @@ std::vector<Case> catalogue() {
       {"SynthDurationInfinite", synth_args({"--duration", "inf"}), {{"s.yaml", scenario("")}}, {"--duration"}},
       {"SynthTooManyFrames", synth_args({"--duration", "1e6"}), {{"s.yaml", scenario("")}}, {"--duration"}},
       {"SynthWithoutOut", {"synth", "{d}/s.yaml"}, {{"s.yaml", scenario("")}}, {"--out", "required"}},
+      {"SynthSizeWithoutHeight", synth_args({"--size", "640x"}), {{"s.yaml", scenario("")}}, {"--size"}},
+      {"SynthSizeTooWide", synth_args({"--size", "9000x100"}), {{"s.yaml", scenario("")}}, {"--size"}},
+      {"SynthFpsNegative", synth_args({"--fps", "-5"}), {{"s.yaml", scenario("")}}, {"--fps"}},
+      {"SynthFpsNotANumber", synth_args({"--fps", "nan"}), {{"s.yaml", scenario("")}}, {"--fps"}},
+      {"SynthDurationNotANumber", synth_args({"--duration", "nan"}), {{"s.yaml", scenario("")}}, {"--duration"}},
+      {"SynthControllerUnknown", synth_args({"--controller", "pid"}), {{"s.yaml", scenario("")}}, {"--controller", "pid"}},
+      {"SynthIntoAnExistingEmptyFolder", synth_args({"--fps", "0"}), {{"s.yaml", scenario("")}, {"out/", ""}}, {"--fps"}},
+      {"SynthCameraTiltedToTheHorizon", synth_args({}), {{"s.yaml", scenario("camera: {height: 2.0, tilt_deg: 90}\n")}},
+       {"s.yaml", "tilt"}},
+      {"SynthCameraTiltedPastTheHorizon", synth_args({}), {{"s.yaml", scenario("camera: {height: 2.0, tilt_deg: 95}\n")}},
+       {"s.yaml", "tilt"}},
+      {"SynthCameraDistortionOfFour", synth_args({}), {{"s.yaml", scenario("camera: {distortion: [0, 0, 0, 0]}\n")}},
+       {"s.yaml", "camera.distortion"}},
+      {"SynthTagLargerThanItsRobot", synth_args({}), {{"s.yaml", tagged("{size: 0.3}")}}, {"s.yaml", "robots[0].tag"}},
+      {"SynthTagFamilyUnknown", synth_args({}), {{"s.yaml", tagged("{family: nope}")}}, {"s.yaml", "robots[0].tag", "nope"}},
+      {"SynthTagIdBeyondTheFamily", synth_args({}), {{"s.yaml", tagged("{family: tag16h5, id: 30}")}},
+       {"s.yaml", "robots[0].tag"}},
       {"SynthOutputInTheWay", synth_args({}), {{"s.yaml", scenario("")}, {"out/camera.yaml/", ""}},
        {"--out", "camera.yaml", "in the way"}},
       {"SynthScenarioBad", synth_args({}), {{"s.yaml", scenario("camera: {width: 100000}\n")}}, {"s.yaml", "'camera.width'"}},
@@ -374,6 +396,13 @@ std::vector<Case> catalogue() {
       {"TagsPageTooLarge", tags_args({"--size-mm", "2000", "--dpi", "2400"}), {}, {"--size-mm", "--dpi"}},
       {"TagsFamilyUnknown", tags_args({"--family", "tagfoo"}), {}, {"--family", "tagfoo"}},
       {"TagsWithoutOut", {"tags"}, {}, {"--out", "required"}},
+      {"TagsIdsBeyondASmallFamily", tags_args({"--family", "tag16h5", "--ids", "0-700"}), {}, {"--ids", "tag16h5"}},
+      {"TagsIdJustBeyondASmallFamily", tags_args({"--family", "tag16h5", "--ids", "30"}), {}, {"--ids", "0..29"}},
+      {"TagsIdJustBeyondTag36h11", tags_args({"--ids", "587"}), {}, {"--ids", "0..586"}},
+      {"TagsIdsEmptyItem", tags_args({"--ids", "1,,2"}), {}, {"--ids"}},
+      {"TagsDpiTooHigh", tags_args({"--dpi", "3000"}), {}, {"--dpi"}},
+      {"TagsSizeNotANumber", tags_args({"--size-mm", "nan"}), {}, {"--size-mm"}},
+      {"TagsSizeJustTooLarge", tags_args({"--size-mm", "2001"}), {}, {"--size-mm"}},
       {"TagsOutputInTheWay", tags_args({"--ids", "0"}), {{"out/tag36h11_00000.png/", ""}}, {"--out", "in the way"}},
       // ---- calibrate intrinsics
       {"IntrinsicsBoardNotABoard", {"calibrate", "intrinsics", "--board", "9by6", "--images", "{d}", "--out", "{d}/c.yaml"},
@@ -468,6 +497,10 @@ std::vector<Case> catalogue() {
       run_video("RunVideoEmpty", "", {"--video", "v.mp4", "cannot decode"}),
       run_video("RunVideoNoise", std::string(50000, '\x5a'), {"--video", "v.mp4", "cannot decode"}),
       run_video("RunVideoTruncated", "\x00\x00\x00\x20" "ftypisom", {"--video", "v.mp4"}),
+      run_video("RunVideoCutAtAThird", [] {
+        const std::string mp4 = read_text(kSample + "/doors.mp4");
+        return mp4.substr(0, mp4.size() / 3);
+      }(), {"--video", "v.mp4"}),
       {"RunVideoFifo", [] {
          auto a = run_base();
          a[2] = "{d}/v.mp4";
@@ -546,15 +579,20 @@ std::vector<Case> catalogue() {
       run_args("RunSendUdpBadPort", {"--send", "udp://127.0.0.1:notaport"}, {"--send", "notaport"}),
       run_args("RunSendUdpPortTooLarge", {"--send", "udp://127.0.0.1:70000"}, {"--send", "70000"}),
       run_args("RunSendMqttWithoutTopic", {"--send", "mqtt://127.0.0.1:1883"}, {"--send", "topic"}),
+      // A CSV sink in the new folder, then a sink refused: the folder goes, the CSV with it.
+      run_args("RunSinkRefusedAfterACsvInTheNewFolder",
+               {"--send", "csv:{d}/out/commands.csv", "--send", "serial://{d}/tty"}, {"--send", "line template"},
+               {{"tty", ""}}),
       run_args("RunSendSerialBadBaud", {"--send", "serial:///dev/ttyUSB0?baud=12"}, {"--send", "baud"}),
       run_args("RunLatencyTooLarge", {"--latency", "20"}, {"--latency"}),
       run_args("RunStaleAfterZero", {"--stale-after", "0"}, {"--stale-after"}),
       run_args("RunWatchdogNegative", {"--watchdog", "-1"}, {"--watchdog"}),
       run_args("RunFourccTooLong", {"--fourcc", "ABCDE"}, {"--fourcc"}),
       run_args("RunSizeNotASize", {"--size", "10"}, {"--size"}),
-      {"RunOutIsAFile", [] {
+      {"RunOutIsAFile", [] {  // no sink has written anything either
          auto a = run_base();
          a[8] = "{d}/f";
+         a.insert(a.end(), {"--send", "csv:{d}/commands.csv"});
          return a;
        }(),
        {{"f", "x"}}, {"--out", "f"}},
