@@ -116,19 +116,10 @@ std::string mat_size(const cv::Mat& m) { return std::to_string(m.rows) + "x" + s
 
 }  // namespace
 
-CalibrationFile load_calibration_yaml(const fs::path& file) {
-  const std::string text = read_text(file);
-  cv::FileStorage store;
-  try {
-    if (!store.open(text, cv::FileStorage::READ | cv::FileStorage::MEMORY | cv::FileStorage::FORMAT_YAML)) {
-      fail_file(file, "cannot read calibration file");
-    }
-  } catch (const cv::Exception& e) {
-    fail_file(file, "cannot parse calibration file: " + e.err);
-  } catch (const std::length_error&) {  // OpenCV's parser, given a damaged length or escape
-    fail_file(file, "cannot parse calibration file");
-  }
+namespace {
 
+// The keys of an opened calibration file (load_calibration_yaml).
+CalibrationFile read_calibration(const cv::FileStorage& store, const fs::path& file) {
   const int width = cv_positive_int(store, file, "image_width");
   const int height = cv_positive_int(store, file, "image_height");
 
@@ -188,6 +179,32 @@ CalibrationFile load_calibration_yaml(const fs::path& file) {
   }
   out.camera_from_world = T;
   return out;
+}
+
+}  // namespace
+
+CalibrationFile load_calibration_yaml(const fs::path& file) {
+  const std::string text = read_text(file);
+  // OpenCV's parser never returns from some damaged base64 blocks (found by tests/fuzz); the
+  // project writes matrices as numbers, so base64 is refused before OpenCV sees it.
+  if (text.find("!!binary") != std::string::npos)
+    fail_file(file, "holds base64 data (!!binary), which is not read: write the matrices as numbers");
+  cv::FileStorage store;
+  try {
+    if (!store.open(text, cv::FileStorage::READ | cv::FileStorage::MEMORY | cv::FileStorage::FORMAT_YAML)) {
+      fail_file(file, "cannot read calibration file");
+    }
+  } catch (const cv::Exception& e) {
+    fail_file(file, "cannot parse calibration file: " + e.err);
+  } catch (const std::length_error&) {  // OpenCV's parser, given a damaged length or escape
+    fail_file(file, "cannot parse calibration file");
+  }
+  if (!store.root().isMap()) fail_file(file, "must be a YAML map of keys");
+  try {
+    return read_calibration(store, file);
+  } catch (const cv::Exception& e) {  // a node of an unexpected kind, as OpenCV reads it
+    fail_file(file, "cannot parse calibration file: " + e.err);
+  }
 }
 
 CameraModel load_camera_yaml(const fs::path& file) {

@@ -16,6 +16,7 @@
 #include "smbc/core/format.hpp"
 #include "smbc/core/input_file.hpp"
 #include "smbc/core/yaml_reader.hpp"
+#include "smbc/sim/world.hpp"
 
 namespace smbc::sim {
 namespace {
@@ -63,7 +64,8 @@ core::OccupancyGrid rotated(const core::OccupancyGrid& src, double origin_x, dou
     lo = lo.cwiseMin(p);
     hi = hi.cwiseMax(p);
   }
-  const double cols = std::ceil((hi.x() - lo.x()) / res), rows = std::ceil((hi.y() - lo.y()) / res);
+  const double cols = std::max(1.0, std::ceil((hi.x() - lo.x()) / res));
+  const double rows = std::max(1.0, std::ceil((hi.y() - lo.y()) / res));
   if (cols * rows > kMaxRotatedCells)
     r.fail("origin", "turned by its yaw, the map would be " + core::format_number(cols) + " x " +
                          core::format_number(rows) + " cells; at most " + core::format_number(kMaxRotatedCells) +
@@ -108,6 +110,8 @@ core::OccupancyGrid load_ros_map(const fs::path& yaml_file) {
   const double origin_x = core::as_number(origin[0], file, ok + "[0]");
   const double origin_y = core::as_number(origin[1], file, ok + "[1]");
   const double origin_yaw = core::as_number(origin[2], file, ok + "[2]");
+  if (std::abs(origin_x) > kMaxCoordinate || std::abs(origin_y) > kMaxCoordinate)
+    r.fail("origin", "must lie within +-" + core::format_number(kMaxCoordinate) + " m of the floor's origin");
 
   const bool negate = negate_flag(r);
   const double occupied_thresh = threshold(r, "occupied_thresh", 0.65);

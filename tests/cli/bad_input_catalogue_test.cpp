@@ -310,6 +310,7 @@ std::vector<Case> catalogue() {
       map_file("MapResolutionNegative", "image: m.pgm\nresolution: -1\norigin: [0, 0, 0]\n", {"'resolution'", "positive"}),
       map_file("MapResolutionDenormal", "image: m.pgm\nresolution: 1e-320\norigin: [0, 0, 0]\n", {"resolution"}),
       map_file("MapOriginTwoItems", "image: m.pgm\nresolution: 0.05\norigin: [0, 0]\n", {"'origin'", "[x, y, yaw]"}),
+      map_file("MapOriginFarAway", "image: m.pgm\nresolution: 0.05\norigin: [-1e308, 0, 0.2]\n", {"'origin'", "within"}),
       map_file("MapOriginNotFinite", "image: m.pgm\nresolution: 0.05\norigin: [0, .nan, 0]\n", {"'origin[1]'", "finite"}),
       map_file("MapModeUnknown", kMapYaml + "mode: rare\n", {"'mode'", "trinary, scale or raw"}),
       map_file("MapThresholdAboveOne", kMapYaml + "occupied_thresh: 2\n", {"'occupied_thresh'", "between 0 and 1"}),
@@ -540,6 +541,17 @@ std::vector<Case> catalogue() {
          return a;
        }(),
        {{"k.yaml", kIntrinsicsOnly}}, {"k.yaml", "floor"}},
+      {"RunCalibWithBase64", [] {  // found by the fuzzer: OpenCV's parser hung on it
+         auto a = run_base();
+         a[4] = "{d}/k.yaml";
+         return a;
+       }(),
+       {{"k.yaml", [] {
+          std::string k = kIntrinsicsOnly;
+          k.replace(k.find("[ 0., 0."), 8, "[ 0.,!!binary  0.");
+          return k;
+        }()}},
+       {"k.yaml", "!!binary"}},
       {"RunCalibFifo", [] {
          auto a = run_base();
          a[4] = "{d}/k.yaml";

@@ -3,12 +3,15 @@
 // trip on spliced in: numbers at the edges of double, YAML syntax, anchors, tags) and handed to
 // the reader. The contract: a reader either accepts the input or throws core::InputError. Any
 // other exception, a sanitizer report or a crash (the process dies) is a failure; so is one input
-// that takes more than a second.
+// that takes more than a second, and one that takes 10 s ends the run.
 //
 //   smbc_fuzz --source DIR [--target NAME] [--iterations N] [--seed S]
 //
 // ctest runs a short run of every target (tests/CMakeLists.txt); bench/README.md has the long one.
+#include <unistd.h>
+
 #include <chrono>
+#include <csignal>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
@@ -31,6 +34,14 @@
 namespace fs = std::filesystem;
 
 namespace {
+
+// An input that does not return within 10 s is a hang: said, and the process ends (the input is
+// left in the work folder, input.yaml, for the file targets).
+void on_alarm(int) {
+  static const char msg[] = "smbc_fuzz: an input took more than 10 s (a hang); it is the work folder's input.yaml\n";
+  [[maybe_unused]] const auto n = ::write(STDERR_FILENO, msg, sizeof msg - 1);
+  ::_exit(1);
+}
 
 const std::vector<std::string> kTokens = {
     "-1", "0", "1e308", "-1e308", "1e-320", ".nan", ".inf", "-.inf", "999999999999", "2147483648", "0x7f", "1e6",
@@ -145,6 +156,7 @@ int main(int argc, char** argv) {
        }},
       {"size", {"1280x720", "640x480"}, [](const std::string& text) { smbc::apps::parse_size(text); }},
   };
+  std::signal(SIGALRM, on_alarm);
   std::mt19937_64 rng(seed);
   int failures = 0;
   for (const auto& t : targets) {
@@ -154,6 +166,7 @@ int main(int argc, char** argv) {
     for (long i = 0; i < iterations; ++i) {
       const std::string in = mutate(t.seeds[static_cast<std::size_t>(rng() % t.seeds.size())], rng);
       const auto start = std::chrono::steady_clock::now();
+      ::alarm(10);
       try {
         t.read(in);
         ++accepted;
@@ -165,6 +178,7 @@ int main(int argc, char** argv) {
         std::ofstream(work.parent_path() / ("smbc_fuzz_failure_" + t.name + "_" + std::to_string(i)), std::ios::binary)
             << in;
       }
+      ::alarm(0);
       const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       slowest = std::max(slowest, s);
       if (s > 1.0) {

@@ -219,6 +219,10 @@ TEST_F(GridMapTest, ErrorsNameFileAndKey) {
   y = write_yaml("e.yaml", "image: a.pgm\nresolution: 0.1\norigin: [0, 0]\n");
   EXPECT_EQ(error_of(y), y.string() + ": key 'origin': must be a sequence [x, y, yaw], got 2 items");
 
+  // Found by the fuzzer: so far out that the turned map's corners round to one point.
+  y = write_yaml("e.yaml", "image: a.pgm\nresolution: 0.1\norigin: [-1e308, 0, 0.2]\n");
+  EXPECT_EQ(error_of(y), y.string() + ": key 'origin': must lie within +-1e+06 m of the floor's origin");
+
   y = write_yaml("e.yaml", "image: a.pgm\nresolution: 0.1\norigin: [0, .nan, 0]\n");
   EXPECT_EQ(error_of(y), y.string() + ": key 'origin[1]': must be a finite number, got '.nan'");
 
