@@ -232,10 +232,10 @@ void run_compare(const std::vector<std::string>& files, const std::string& out, 
   sim::SweepParams sweep_params;
   sweep_params.noise = noisy;
   const std::size_t runs_each = perturb ? sim::sweep_size(sweep_params) : 1;
-  // Single runs stop at SIGINT or SIGTERM: the run in progress is written, marked interrupted, the
-  // rest are "not run" in the table. A sweep (--perturb) writes no runs and is simply killed.
-  std::optional<InterruptGuard> guard;
-  if (!perturb) guard.emplace();
+  // SIGINT or SIGTERM: a single run in progress is written, marked interrupted; a sweep (--perturb)
+  // stops after its variant in progress, its cell the counts so far, marked interrupted; the rest
+  // are "not run" in the table, which is written as for any other end.
+  InterruptGuard guard;
   int stopped_by = 0;  // the signal that ended a run
   std::ostringstream table;
   table << "| scenario |";
@@ -251,15 +251,17 @@ void run_compare(const std::vector<std::string>& files, const std::string& out, 
       for (auto k : kinds) {
         sim::Scenario sc = base;
         sc.controller.kind = k;
-        if (perturb) {
-          const std::size_t before = done;
-          const sim::SweepCounts counts = sim::sweep(sc, sweep_params, [&](const sim::SweepCounts& c) {
-            progress.update(before + static_cast<std::size_t>(c.runs + c.skipped));
-          });
-          done = before + runs_each;
-          table << " " << sweep_cell(counts) << " |";
-        } else if (stopped_by) {
+        if (stopped_by) {
           table << " not run |";
+        } else if (perturb) {
+          const std::size_t before = done;
+          const sim::SweepCounts counts = sim::sweep(
+              sc, sweep_params,
+              [&](const sim::SweepCounts& c) { progress.update(before + static_cast<std::size_t>(c.runs + c.skipped)); },
+              [] { return InterruptGuard::signal() != 0; });
+          done = before + runs_each;
+          stopped_by = InterruptGuard::signal();
+          table << " " << sweep_cell(counts) << (stopped_by ? " (interrupted)" : "") << " |";
         } else {
           const auto dir = std::filesystem::path(out) / (folders[s] + "-" + std::string(control::to_string(k)));
           const RunOutcome run = run_and_write(sc, dir);

@@ -31,11 +31,12 @@ Scenario sweep_variant(const Scenario& base, const SweepParams& p, double dy_m, 
 }
 
 SweepCounts sweep(const Scenario& base, const SweepParams& p,
-                  const std::function<void(const SweepCounts&)>& after_each) {
+                  const std::function<void(const SweepCounts&)>& after_each, const std::function<bool()>& stop) {
   SweepCounts counts;
   for (double dy : p.dy_m) {
     for (double dyaw : p.dyaw_deg) {
       for (std::uint64_t seed : seeds_in_use(p)) {
+        if (stop && stop()) return counts;
         const Scenario sc = sweep_variant(base, p, dy, dyaw, seed);
         bool valid = true;
         try {

@@ -605,6 +605,36 @@ TEST(SimCommand, SigintWritesTheRunSoFarMarkedInterrupted) {
   EXPECT_NE(read_text(tmp.path() / "stdout.txt").find("interrupted"), std::string::npos);
 }
 
+// SIGINT during a compare: the table is written for what ran, the cell in progress marked, the
+// rest not run; exit 130. With --perturb the sweep in progress stops after its variant.
+TEST(CompareCommand, SigintWritesTheTableSoFar) {
+  for (const bool perturb : {false, true}) {
+    SCOPED_TRACE(perturb ? "--perturb" : "single runs");
+    TempDir tmp;
+    const fs::path out = tmp.path() / "out";
+    // A sweep of all of them takes about 1 s a scenario: 30 of them outlast the wait below.
+    const std::vector<std::string> many(perturb ? 30 : 1, "spiral.yaml");
+    std::vector<std::string> files = {"doors.yaml", "passage.yaml"};
+    files.insert(files.end(), many.begin(), many.end());
+    Child c = spawn(compare_args(files, out) + (perturb ? " --perturb" : ""), tmp.path() / "stdout.txt",
+                    tmp.path() / "stderr.txt");
+    if (perturb)
+      std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // a sweep writes nothing before its end
+    else
+      ASSERT_TRUE(wait_for_temp_output(out / "doors-smc", 1000)) << read_text(tmp.path() / "stderr.txt");
+    ::kill(c.pid(), SIGINT);
+    EXPECT_EQ(c.wait_exit(), 130) << read_text(tmp.path() / "stderr.txt");
+    const std::string table = read_text(out / "table.md");
+    EXPECT_NE(table.find("interrupted"), std::string::npos) << table;
+    EXPECT_EQ(table.rfind("| spiral | not run | not run | not run |\n"), table.size() - 41) << table;
+    if (!perturb) {
+      EXPECT_EQ(join(entries(out / "doors-smc")), "log.csv, summary.json, trajectory.png");
+    }
+    for (const auto& e : fs::recursive_directory_iterator(out))
+      EXPECT_EQ(e.path().filename().string().find(".tmp.smbc"), std::string::npos) << e.path();
+  }
+}
+
 TEST(CompareCommand, WritesTheTableAndOneRunFolderEach) {
   TempDir tmp;
   const fs::path out = tmp.path() / "out";

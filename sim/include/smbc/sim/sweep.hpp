@@ -46,8 +46,10 @@ Scenario sweep_variant(const Scenario& base, const SweepParams& p, double dy_m, 
 
 // Runs the sweep of `base`, variant by variant: y offset outermost, then yaw, then seed. `after_each`,
 // when given, sees the counts so far after every variant, run or skipped (for a progress line).
-// Throws std::invalid_argument when base has no robot.
+// `stop`, when given, is asked before every variant: true ends the sweep there (an interrupt), so
+// that runs + skipped < sweep_size. Throws std::invalid_argument when base has no robot.
 SweepCounts sweep(const Scenario& base, const SweepParams& p = {},
-                  const std::function<void(const SweepCounts&)>& after_each = {});
+                  const std::function<void(const SweepCounts&)>& after_each = {},
+                  const std::function<bool()>& stop = {});
 
 }  // namespace smbc::sim
