@@ -75,5 +75,11 @@ add_subdirectory(install)
 # here; bench/README.md has the long one.
 add_executable(smbc_fuzz fuzz/fuzz_readers.cpp)
 target_link_libraries(smbc_fuzz PRIVATE smbc_cli smbc_warnings)
-add_test(NAME fuzz.readers COMMAND smbc_fuzz --source ${PROJECT_SOURCE_DIR} --iterations 1000 --seed 1)
+if(SMBC_SANITIZE)
+  set(SMBC_FUZZ_SLOW 30)  # s an input may take before it counts as slow: the sanitizers stall on a loaded machine
+else()
+  set(SMBC_FUZZ_SLOW 1)
+endif()
+add_test(NAME fuzz.readers COMMAND smbc_fuzz --source ${PROJECT_SOURCE_DIR} --iterations 1000 --seed 1
+                                   --slow-seconds ${SMBC_FUZZ_SLOW})
 set_tests_properties(fuzz.readers PROPERTIES LABELS fuzz COST 400)

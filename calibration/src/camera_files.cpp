@@ -94,6 +94,12 @@ cv::Mat cv_matrix(const cv::FileStorage& fs, const fs::path& file, const char* k
   const cv::FileNode n = cv_required(fs, file, key);
   const std::string what = "must be a " + shape + " matrix";
   if (!n.isMap()) fail(file, key, what);
+  // OpenCV allocates rows x cols before it reads the data: a damaged size is refused first (found
+  // by tests/fuzz: "rows: 3" made 3 billion asked for 48 GB). No matrix here has more than 12.
+  for (const char* side : {"rows", "cols"}) {
+    const cv::FileNode v = n[side];
+    if (!v.isInt() || static_cast<int>(v) < 1 || static_cast<int>(v) > 16) fail(file, key, what);
+  }
   cv::Mat m;
   try {
     n >> m;

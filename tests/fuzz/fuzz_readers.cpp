@@ -3,14 +3,17 @@
 // trip on spliced in: numbers at the edges of double, YAML syntax, anchors, tags) and handed to
 // the reader. The contract: a reader either accepts the input or throws core::InputError. Any
 // other exception, a sanitizer report or a crash (the process dies) is a failure; so is one input
-// that takes more than a second, and one that takes 10 s ends the run.
+// that takes more than --slow-seconds (1 s), and one that takes ten times that ends the run (under
+// the sanitizers, on a loaded machine, OpenCV's parser was seen to stall for 10 s: ctest gives
+// the sanitized build 30 s).
 //
-//   smbc_fuzz --source DIR [--target NAME] [--iterations N] [--seed S]
+//   smbc_fuzz --source DIR [--target NAME] [--iterations N] [--seed S] [--slow-seconds S]
 //
 // ctest runs a short run of every target (tests/CMakeLists.txt); bench/README.md has the long one.
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdint>
 #include <filesystem>
@@ -35,10 +38,10 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// An input that does not return within 10 s is a hang: said, and the process ends (the input is
-// left in the work folder, input.yaml, for the file targets).
+// An input that does not return within ten times --slow-seconds is a hang: said, and the process
+// ends (the input is left in the work folder, input.yaml, for the file targets).
 void on_alarm(int) {
-  static const char msg[] = "smbc_fuzz: an input took more than 10 s (a hang); it is the work folder's input.yaml\n";
+  static const char msg[] = "smbc_fuzz: an input did not return (a hang); it is the work folder's input.yaml\n";
   [[maybe_unused]] const auto n = ::write(STDERR_FILENO, msg, sizeof msg - 1);
   ::_exit(1);
 }
@@ -96,12 +99,14 @@ int main(int argc, char** argv) {
   std::string only;
   long iterations = 1000;
   std::uint64_t seed = 1;
+  double slow_seconds = 1.0;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i], v = argv[i + 1];
     if (a == "--source") source = v;
     else if (a == "--target") only = v;
     else if (a == "--iterations") iterations = std::stol(v);
     else if (a == "--seed") seed = std::stoull(v);
+    else if (a == "--slow-seconds") slow_seconds = std::stod(v);
     else {
       std::cerr << "smbc_fuzz: unknown argument " << a << "\n";
       return 2;
@@ -166,7 +171,7 @@ int main(int argc, char** argv) {
     for (long i = 0; i < iterations; ++i) {
       const std::string in = mutate(t.seeds[static_cast<std::size_t>(rng() % t.seeds.size())], rng);
       const auto start = std::chrono::steady_clock::now();
-      ::alarm(10);
+      ::alarm(static_cast<unsigned>(std::ceil(10.0 * slow_seconds)));
       try {
         t.read(in);
         ++accepted;
@@ -181,7 +186,7 @@ int main(int argc, char** argv) {
       ::alarm(0);
       const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       slowest = std::max(slowest, s);
-      if (s > 1.0) {
+      if (s > slow_seconds) {
         ++failures;
         std::cerr << t.name << " #" << i << ": took " << s << " s\n";
       }
