@@ -133,24 +133,26 @@ std::vector<std::string> run_base() {
   return {"run", "--video", "{sample}/doors.mp4", "--calib", "{sample}/camera.yaml", "--config",
           "{sample}/robots.yaml", "--out", "{d}/out", "--no-window", "--no-overlay"};
 }
+// run_base() with the arguments at the given places replaced, and `extra` after them.
+std::vector<std::string> run_base_with(const std::vector<std::pair<std::size_t, std::string>>& replaced,
+                                       const std::vector<std::string>& extra = {}) {
+  std::vector<std::string> args = run_base();
+  for (const auto& [at, value] : replaced) args.at(at) = value;
+  args.insert(args.end(), extra.begin(), extra.end());
+  return args;
+}
 Case run_args(std::string name, std::vector<std::string> extra, std::vector<std::string> says,
               std::vector<std::pair<std::string, std::string>> files = {}) {
-  std::vector<std::string> args = run_base();
-  args.insert(args.end(), extra.begin(), extra.end());
-  return {std::move(name), std::move(args), std::move(files), std::move(says)};
+  return {std::move(name), run_base_with({}, extra), std::move(files), std::move(says)};
 }
 // run with the config r.yaml holding `text`.
 Case run_config(std::string name, const std::string& text, std::vector<std::string> says) {
-  std::vector<std::string> args = run_base();
-  args[6] = "{d}/r.yaml";
   says.insert(says.begin(), "r.yaml");
-  return {std::move(name), std::move(args), {{"r.yaml", text}}, std::move(says)};
+  return {std::move(name), run_base_with({{6, "{d}/r.yaml"}}), {{"r.yaml", text}}, std::move(says)};
 }
 // run with the video v.mp4 holding `bytes`.
 Case run_video(std::string name, const std::string& bytes, std::vector<std::string> says) {
-  std::vector<std::string> args = run_base();
-  args[2] = "{d}/v.mp4";
-  return {std::move(name), std::move(args), {{"v.mp4", bytes}}, std::move(says)};
+  return {std::move(name), run_base_with({{2, "{d}/v.mp4"}}), {{"v.mp4", bytes}}, std::move(says)};
 }
 
 std::vector<std::string> tags_args(std::vector<std::string> extra) {
@@ -489,11 +491,7 @@ std::vector<Case> catalogue() {
       {"RunWithoutSource",
        {"run", "--calib", "{sample}/camera.yaml", "--config", "{sample}/robots.yaml", "--out", "{d}/out"}, {},
        {"--video", "--camera"}},
-      {"RunVideoMissing", [] {
-         auto a = run_base();
-         a[2] = "{d}/none.mp4";
-         return a;
-       }(),
+      {"RunVideoMissing", run_base_with({{2, "{d}/none.mp4"}}),
        {}, {"--video", "none.mp4"}},
       run_video("RunVideoEmpty", "", {"--video", "v.mp4", "cannot decode"}),
       run_video("RunVideoNoise", std::string(50000, '\x5a'), {"--video", "v.mp4", "cannot decode"}),
@@ -502,61 +500,28 @@ std::vector<Case> catalogue() {
         const std::string mp4 = read_text(kSample + "/doors.mp4");
         return mp4.substr(0, mp4.size() / 3);
       }(), {"--video", "v.mp4"}),
-      {"RunVideoFifo", [] {
-         auto a = run_base();
-         a[2] = "{d}/v.mp4";
-         return a;
-       }(),
+      {"RunVideoFifo", run_base_with({{2, "{d}/v.mp4"}}),
        {{"fifo:v.mp4", ""}}, {"--video", "FIFO"}},
-      {"RunCameraNotAVideoDevice", [] {
-         auto a = run_base();
-         a[1] = "--camera";
-         a[2] = "/dev/null";
-         return a;
-       }(),
+      {"RunCameraNotAVideoDevice", run_base_with({{1, "--camera"}, {2, "/dev/null"}}),
        {}, {"--camera", "/dev/null"}},
-      {"RunCameraMissingDevice", [] {
-         auto a = run_base();
-         a[1] = "--camera";
-         a[2] = "/dev/video99";
-         return a;
-       }(),
+      {"RunCameraMissingDevice", run_base_with({{1, "--camera"}, {2, "/dev/video99"}}),
        {}, {"--camera", "/dev/video99"}},
-      {"RunVideoAndCamera", [] {
-         auto a = run_base();
-         a.insert(a.end(), {"--camera", "0"});
-         return a;
-       }(),
+      {"RunVideoAndCamera", run_base_with({}, {"--camera", "0"}),
        {}, {"--video", "--camera"}},
       // ---- run: calibration and config
-      {"RunCalibMissing", [] {
-         auto a = run_base();
-         a[4] = "{d}/none.yaml";
-         return a;
-       }(),
+      {"RunCalibMissing", run_base_with({{4, "{d}/none.yaml"}}),
        {}, {"--calib", "none.yaml"}},
-      {"RunCalibWithoutFloorPose", [] {
-         auto a = run_base();
-         a[4] = "{d}/k.yaml";
-         return a;
-       }(),
+      {"RunCalibWithoutFloorPose", run_base_with({{4, "{d}/k.yaml"}}),
        {{"k.yaml", kIntrinsicsOnly}}, {"k.yaml", "floor"}},
-      {"RunCalibWithBase64", [] {  // found by the fuzzer: OpenCV's parser hung on it
-         auto a = run_base();
-         a[4] = "{d}/k.yaml";
-         return a;
-       }(),
+      // Found by the fuzzer: OpenCV's parser hung on it.
+      {"RunCalibWithBase64", run_base_with({{4, "{d}/k.yaml"}}),
        {{"k.yaml", [] {
           std::string k = kIntrinsicsOnly;
           k.replace(k.find("[ 0., 0."), 8, "[ 0.,!!binary  0.");
           return k;
         }()}},
        {"k.yaml", "!!binary"}},
-      {"RunCalibFifo", [] {
-         auto a = run_base();
-         a[4] = "{d}/k.yaml";
-         return a;
-       }(),
+      {"RunCalibFifo", run_base_with({{4, "{d}/k.yaml"}}),
        {{"fifo:k.yaml", ""}}, {"k.yaml", "FIFO"}},
       run_config("RunConfigNotYaml", "robots: [\n", {"not valid YAML"}),
       run_config("RunConfigEmpty", "", {"map"}),
@@ -601,18 +566,10 @@ std::vector<Case> catalogue() {
       run_args("RunWatchdogNegative", {"--watchdog", "-1"}, {"--watchdog"}),
       run_args("RunFourccTooLong", {"--fourcc", "ABCDE"}, {"--fourcc"}),
       run_args("RunSizeNotASize", {"--size", "10"}, {"--size"}),
-      {"RunOutIsAFile", [] {  // no sink has written anything either
-         auto a = run_base();
-         a[8] = "{d}/f";
-         a.insert(a.end(), {"--send", "csv:{d}/commands.csv"});
-         return a;
-       }(),
+      // No sink has written anything either.
+      {"RunOutIsAFile", run_base_with({{8, "{d}/f"}}, {"--send", "csv:{d}/commands.csv"}),
        {{"f", "x"}}, {"--out", "f"}},
-      {"RunOutputInTheWay", [] {
-         auto a = run_base();
-         a[8] = "{d}/o";
-         return a;
-       }(),
+      {"RunOutputInTheWay", run_base_with({{8, "{d}/o"}}),
        {{"o/log.csv/", ""}}, {"--out", "log.csv", "in the way"}},
   };
   return c;
