@@ -9,6 +9,7 @@
 #include <optional>
 #include <string>
 
+#include "bench_command.hpp"
 #include "calibrate_command.hpp"
 #include "interrupt.hpp"
 #include "run_command.hpp"
@@ -68,6 +69,7 @@ int run_cli(int argc, char** argv) {
   smbc::apps::add_synth_commands(app);
   smbc::apps::add_calibrate_command(app);
   smbc::apps::add_run_command(app);
+  smbc::apps::add_bench_command(app);
   if (const auto problem = subcommand_problem(app, argc, argv)) {
     std::cerr << "smbc: error: " << *problem << "\n";
     return 2;

@@ -1,0 +1,265 @@
+// smbc bench barn: the BARN challenge's task on its 50 test worlds (sim/barn.hpp), every world a
+// simulator run on all cores (sim/batch.hpp), scored as the challenge scores it. Everything the
+// command reads (the maps, the path lengths, the options) is checked before the first run; the two
+// outputs are committed together, also when SIGINT or SIGTERM cut the batch short.
+#include "bench_command.hpp"
+
+#include <algorithm>
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <numbers>
+#include <regex>
+#include <sstream>
+
+#include "arguments.hpp"
+#include "interrupt.hpp"
+#include "smbc/core/angle.hpp"
+#include "smbc/core/atomic_file.hpp"
+#include "smbc/core/format.hpp"
+#include "smbc/core/progress.hpp"
+#include "smbc/sim/barn.hpp"
+#include "smbc/sim/batch.hpp"
+
+namespace smbc::apps {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct BarnOptions {
+  std::string maps;
+  std::vector<int> worlds;
+  std::string path_lengths;  // empty: MAPS/../paths/path_lengths.csv
+  std::string controller = "smc";
+  double robot_radius = 0.25;
+  std::string sensor = "ring";
+  double v_max = 0.5;
+  unsigned jobs = 0;
+  std::string out = "out/barn";
+};
+
+// --sensor: "ring" (360 rays over the full circle, 3 m), "lidar270" (the challenge Jackal's 720
+// beams over 270 degrees, cut to the same 3 m) or FOV_DEG:RAYS:RANGE_M.
+sim::RangeSensorParams parse_sensor(const std::string& spec, std::string& problem) {
+  sim::RangeSensorParams s;
+  s.max_range = 3.0;
+  if (spec == "ring") {
+    s.rays = 360;
+    s.fov = 2.0 * std::numbers::pi;
+    return s;
+  }
+  if (spec == "lidar270") {
+    s.rays = 720;
+    s.fov = core::deg_to_rad(270.0);
+    return s;
+  }
+  static const std::regex form(R"(([0-9.]+):([0-9]+):([0-9.]+))");
+  std::smatch m;
+  double fov_deg = 0.0;
+  if (!std::regex_match(spec, m, form) || !detail::parse_finite(m[1], fov_deg) ||
+      !detail::parse_finite(m[3], s.max_range)) {
+    problem = "must be ring, lidar270 or FOV_DEG:RAYS:RANGE_M (e.g. 270:720:3), got '" + core::quoted_value(spec) + "'";
+    return s;
+  }
+  s.fov = core::deg_to_rad(fov_deg);
+  s.rays = m[2].length() > 6 ? core::kMaxRays + 1 : std::stoi(m[2]);
+  try {
+    sim::validate(s);
+  } catch (const core::InputError& e) {
+    problem = e.what();
+  }
+  if (fov_deg <= 0.0 || fov_deg > 360.0) problem = "the field of view must be in (0, 360] degrees, got " + m[1].str();
+  return s;
+}
+
+// The headline robot of the issue: a Jackal-sized disc (axle 0.43 m, wheels up to 1 m/s).
+sim::Scenario barn_base(const BarnOptions& o, const sim::RangeSensorParams& sensor) {
+  sim::Scenario base;
+  base.dt = 0.02;
+  base.sensor = sensor;
+  base.controller.kind = *control::parse_controller_kind(o.controller);
+  base.controller.velocity.v_max = o.v_max;
+  sim::RobotSpec robot;
+  robot.config.axle_length = 0.43;
+  robot.config.wheel_radius = 0.098;
+  robot.config.body_radius = o.robot_radius;
+  robot.config.max_wheel_speed = 1.0;
+  robot.config.max_wheel_accel = 2.0;
+  base.robots = {robot};
+  return base;
+}
+
+std::string world_file_name(int world) {
+  std::ostringstream name;
+  name << "barn_" << std::setw(3) << std::setfill('0') << world << ".map";
+  return name.str();
+}
+
+// Every barn_NNN.map in the folder, by number.
+std::vector<int> all_worlds(const fs::path& dir) {
+  static const std::regex form(R"(barn_([0-9]{1,6})\.map)");
+  std::vector<int> worlds;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    std::smatch m;
+    const std::string name = entry.path().filename().string();
+    if (std::regex_match(name, m, form)) worlds.push_back(std::stoi(m[1]));
+  }
+  std::sort(worlds.begin(), worlds.end());
+  if (worlds.empty()) core::fail_argument("--maps", "'" + dir.string() + "' holds no barn_NNN.map file");
+  return worlds;
+}
+
+struct WorldRow {
+  int world = 0;
+  sim::RobotResult robot;
+  double optimal_time_s = 0.0;
+  bool success() const { return robot.reached && !robot.collided; }
+  bool timeout() const { return !robot.reached && !robot.collided; }
+  double metric() const { return sim::barn_metric(success(), robot.time_s, optimal_time_s); }
+};
+
+std::string results_csv(const std::vector<WorldRow>& rows) {
+  std::ostringstream csv;
+  csv << "world,success,collided,timeout,time_s,path_length_m,metric\n";
+  for (const WorldRow& r : rows)
+    csv << r.world << ',' << r.success() << ',' << r.robot.collided << ',' << r.timeout() << ','
+        << core::format_number(r.robot.time_s, 6) << ',' << core::format_number(r.robot.path_length_m, 6) << ','
+        << core::format_number(r.metric(), 6) << '\n';
+  return csv.str();
+}
+
+nlohmann::json summary_json(const BarnOptions& o, const sim::Scenario& base, const std::vector<WorldRow>& rows,
+                            std::size_t planned, bool interrupted) {
+  nlohmann::json j;
+  const double n = static_cast<double>(rows.size());
+  int success = 0, collided = 0, timeout = 0;
+  double time_sum = 0.0, metric_sum = 0.0;
+  for (const WorldRow& r : rows) {
+    success += r.success();
+    collided += r.robot.collided;
+    timeout += r.timeout();
+    if (r.success()) time_sum += r.robot.time_s;
+    metric_sum += r.metric();
+  }
+  j["benchmark"] = "barn";
+  j["controller"] = o.controller;
+  j["worlds_planned"] = planned;
+  j["worlds_run"] = rows.size();
+  j["interrupted"] = interrupted;
+  j["success_rate"] = rows.empty() ? nlohmann::json() : nlohmann::json(success / n);
+  j["collision_rate"] = rows.empty() ? nlohmann::json() : nlohmann::json(collided / n);
+  j["timeout_rate"] = rows.empty() ? nlohmann::json() : nlohmann::json(timeout / n);
+  j["mean_time_s"] = success ? nlohmann::json(time_sum / success) : nlohmann::json();  // over successes
+  j["mean_metric"] = rows.empty() ? nlohmann::json() : nlohmann::json(metric_sum / n);
+  const control::RobotConfig& rc = base.robots.front().config;
+  j["robot"] = {{"body_radius_m", rc.body_radius},     {"axle_length_m", rc.axle_length},
+                {"max_wheel_speed_mps", rc.max_wheel_speed}, {"max_wheel_accel_mps2", rc.max_wheel_accel},
+                {"v_max_mps", base.controller.velocity.v_max}};
+  j["sensor"] = {{"spec", o.sensor},
+                 {"rays", base.sensor.rays},
+                 {"fov_deg", core::rad_to_deg(std::min(base.sensor.fov, 2.0 * std::numbers::pi))},
+                 {"max_range_m", base.sensor.max_range}};
+  j["task"] = {{"duration_s", sim::BarnTask{}.duration}, {"success_radius_m", sim::BarnTask{}.success_radius}};
+  return j;
+}
+
+void run_barn(const BarnOptions& o) {
+  std::string problem;
+  const sim::RangeSensorParams sensor = parse_sensor(o.sensor, problem);
+  if (!problem.empty()) core::fail_argument("--sensor", problem);
+  const sim::Scenario base = barn_base(o, sensor);
+  try {
+    control::validate(base.controller, base.robots.front().config);
+  } catch (const core::InputError& e) {
+    core::fail_argument(e.key() == "robot.body_radius" ? "--robot-radius" : "--v-max", e.problem());
+  }
+
+  const fs::path maps(o.maps);
+  const std::vector<int> worlds = o.worlds.empty() ? all_worlds(maps) : o.worlds;
+  const fs::path lengths_file = o.path_lengths.empty() ? maps.parent_path() / "paths" / "path_lengths.csv"
+                                                       : fs::path(o.path_lengths);
+  if (o.path_lengths.empty() && !fs::exists(lengths_file))
+    core::fail_argument("--path-lengths", "not given, and '" + lengths_file.string() +
+                                              "' (beside the maps, as the dataset has it) does not exist");
+  const std::map<int, double> lengths = sim::read_barn_path_lengths(lengths_file);
+
+  std::vector<sim::Scenario> scenarios;
+  std::vector<WorldRow> planned;
+  for (int w : worlds) {
+    const fs::path file = maps / world_file_name(w);
+    if (!fs::exists(file)) core::fail_argument("--worlds", "world " + std::to_string(w) + ": no file '" + file.string() + "'");
+    const auto length = lengths.find(w);
+    if (length == lengths.end())
+      core::fail_file(lengths_file.string(), "lists no path length for world " + std::to_string(w));
+    scenarios.push_back(sim::barn_scenario(base, sim::read_moving_ai_map(file), std::to_string(w)));
+    scenarios.back().source = file.string();
+    sim::validate_scenario(scenarios.back());
+    planned.push_back({w, {}, length->second / 2.0});  // t_opt at the metric's 2 m/s
+  }
+
+  const fs::path out(o.out);
+  core::check_output_dir(out, {"results.csv", "summary.json"});
+  InterruptGuard guard;
+  core::Progress progress("bench barn", scenarios.size(), "worlds");
+  const auto results = sim::run_batch(
+      scenarios, o.jobs, [] { return InterruptGuard::signal() != 0; }, [&](std::size_t done) { progress.update(done); });
+  progress.clear();
+
+  std::vector<WorldRow> rows;
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    if (!results[i]) continue;
+    rows.push_back(planned[i]);
+    rows.back().robot = results[i]->robots.front();
+  }
+  const int signal = InterruptGuard::signal();
+  const nlohmann::json summary = summary_json(o, base, rows, planned.size(), signal != 0);
+  core::make_output_dir(out);
+  core::AtomicFile csv(out / "results.csv"), json(out / "summary.json");
+  csv.stream() << results_csv(rows);
+  json.stream() << summary.dump(2) << '\n';
+  core::AtomicFile::commit_all({&csv, &json});
+  std::cout << "bench barn: " << rows.size() << "/" << planned.size() << " worlds, success "
+            << core::format_number(summary.value("success_rate", 0.0), 3) << ", collision "
+            << core::format_number(summary.value("collision_rate", 0.0), 3) << ", timeout "
+            << core::format_number(summary.value("timeout_rate", 0.0), 3) << ", metric "
+            << core::format_number(summary.value("mean_metric", 0.0), 4) << " (" << (out / "results.csv").string()
+            << ")\n";
+  if (signal) throw Interrupted(signal);
+}
+
+}  // namespace
+
+void add_bench_command(CLI::App& app) {
+  CLI::App* bench = app.add_subcommand("bench", "Navigation benchmarks: many worlds, scored");
+  bench->require_subcommand(1);
+  auto o = std::make_shared<BarnOptions>();
+  CLI::App* barn = bench->add_subcommand(
+      "barn", "The BARN challenge's 50 test worlds: start to goal in 100 s, any contact a failure");
+  barn->add_option("--maps", o->maps, "Folder of barn_NNN.map files (MovingAI), e.g. shared/data/barn/maps_filled")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  barn->add_option("--worlds", o->worlds, "World numbers, comma-separated (default: every map in --maps)")
+      ->delimiter(',')
+      ->check(CLI::Range(0, 999999));
+  barn->add_option("--path-lengths", o->path_lengths,
+                   "The reference path lengths for the metric (default: MAPS/../paths/path_lengths.csv)")
+      ->check(CLI::ExistingFile);
+  barn->add_option("--controller", o->controller, "Controller")
+      ->check(CLI::IsMember(control::kControllerKindNames.all()))
+      ->capture_default_str();
+  barn->add_option("--robot-radius", o->robot_radius, "Radius of the robot's disc (m)")
+      ->check(number_in(0.01, 1.0))
+      ->capture_default_str();
+  barn->add_option("--v-max", o->v_max, "Cruise speed (m/s)")->check(number_in(0.0, 1.0, true))->capture_default_str();
+  barn->add_option("--sensor", o->sensor, "ring, lidar270, or FOV_DEG:RAYS:RANGE_M")
+      ->check(parsed_by(parse_sensor, "SENSOR"))
+      ->capture_default_str();
+  barn->add_option("--jobs", o->jobs, "Worlds run at once (default: one per core)")->check(CLI::Range(1u, 256u));
+  barn->add_option("--out", o->out, "Output folder: results.csv, summary.json")->capture_default_str();
+  barn->callback([o] { run_barn(*o); });
+}
+
+}  // namespace smbc::apps
