@@ -82,6 +82,8 @@ sim::Scenario barn_base(const BarnOptions& o, const sim::RangeSensorParams& sens
   base.sensor = sensor;
   base.controller.kind = *control::parse_controller_kind(o.controller);
   base.controller.velocity.v_max = o.v_max;
+  // OA's distance addition starts 0.15 m beyond the body (0.4 m at the headline radius, the default).
+  base.controller.oa.d_safe = o.robot_radius + 0.15;
   sim::RobotSpec robot;
   robot.config.axle_length = 0.43;
   robot.config.wheel_radius = 0.098;
@@ -171,11 +173,7 @@ void run_barn(const BarnOptions& o) {
   const sim::RangeSensorParams sensor = parse_sensor(o.sensor, problem);
   if (!problem.empty()) core::fail_argument("--sensor", problem);
   const sim::Scenario base = barn_base(o, sensor);
-  try {
-    control::validate(base.controller, base.robots.front().config);
-  } catch (const core::InputError& e) {
-    core::fail_argument(e.key() == "robot.body_radius" ? "--robot-radius" : "--v-max", e.problem());
-  }
+  control::validate(base.controller, base.robots.front().config);  // the options' ranges keep it valid
 
   const fs::path maps(o.maps);
   const std::vector<int> worlds = o.worlds.empty() ? all_worlds(maps) : o.worlds;

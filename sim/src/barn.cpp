@@ -17,7 +17,9 @@ namespace {
 // MovingAI maps are a few hundred cells a side; this bounds the circles of a world.
 constexpr int kMaxMapSide = 4096;
 
-std::string line_key(std::size_t line) { return "line " + std::to_string(line); }
+[[noreturn]] void fail_line(const std::string& file, std::size_t line, const std::string& problem) {
+  core::fail_file(file, "line " + std::to_string(line) + ": " + problem);
+}
 
 // "NAME VALUE" of the header, VALUE an integer in 1..kMaxMapSide.
 int header_number(const std::string& file, std::size_t line_no, const std::string& line, const std::string& name) {
@@ -26,9 +28,9 @@ int header_number(const std::string& file, std::size_t line_no, const std::strin
   long long value = 0;
   std::string rest;
   if (!(in >> word) || word != name || !(in >> value) || (in >> rest))
-    core::fail_key(file, line_key(line_no), "expected '" + name + " N', got '" + core::quoted_value(line) + "'");
+    fail_line(file, line_no, "expected '" + name + " N', got '" + core::quoted_value(line) + "'");
   if (value < 1 || value > kMaxMapSide)
-    core::fail_key(file, line_key(line_no),
+    fail_line(file, line_no,
                    name + " must be in 1.." + std::to_string(kMaxMapSide) + ", got " + std::to_string(value));
   return static_cast<int>(value);
 }
@@ -45,11 +47,11 @@ MovingAiMap read_moving_ai_map(const std::filesystem::path& path) {
   }
   if (lines.size() < 4) core::fail_file(file, "not a MovingAI map: it needs 'type', 'height', 'width' and 'map' lines");
   if (lines[0].rfind("type ", 0) != 0)
-    core::fail_key(file, line_key(1), "expected 'type octile', got '" + core::quoted_value(lines[0]) + "'");
+    fail_line(file, 1, "expected 'type octile', got '" + core::quoted_value(lines[0]) + "'");
   MovingAiMap m;
   m.height = header_number(file, 2, lines[1], "height");
   m.width = header_number(file, 3, lines[2], "width");
-  if (lines[3] != "map") core::fail_key(file, line_key(4), "expected 'map', got '" + core::quoted_value(lines[3]) + "'");
+  if (lines[3] != "map") fail_line(file, 4, "expected 'map', got '" + core::quoted_value(lines[3]) + "'");
   const auto rows = static_cast<std::size_t>(m.height);
   if (lines.size() - 4 < rows)
     core::fail_file(file, "has " + std::to_string(lines.size() - 4) + " map rows, its header says " +
@@ -57,20 +59,20 @@ MovingAiMap read_moving_ai_map(const std::filesystem::path& path) {
   for (std::size_t r = 0; r < rows; ++r) {
     const std::string& row = lines[4 + r];
     if (row.size() != static_cast<std::size_t>(m.width))
-      core::fail_key(file, line_key(5 + r),
+      fail_line(file, 5 + r,
                      "a map row of " + std::to_string(row.size()) + " characters, the header says " +
                          std::to_string(m.width));
     // MovingAI: '.', 'G', 'S' passable; '@', 'O', 'T', 'W' not. BARN uses '@' and '.' only; any other
     // letter would be guessed at, so it is refused.
     const auto bad = row.find_first_not_of(".@");
     if (bad != std::string::npos)
-      core::fail_key(file, line_key(5 + r),
+      fail_line(file, 5 + r,
                      "character " + std::to_string(bad + 1) + " is '" + core::quoted_value(row.substr(bad, 1)) +
                          "'; a BARN map holds only '@' (obstacle) and '.' (free)");
     m.rows.push_back(row);
   }
   for (std::size_t r = 4 + rows; r < lines.size(); ++r)
-    if (!lines[r].empty()) core::fail_key(file, line_key(r + 1), "text after the map's last row");
+    if (!lines[r].empty()) fail_line(file, r + 1, "text after the map's last row");
   return m;
 }
 
@@ -120,7 +122,7 @@ std::map<int, double> read_barn_path_lengths(const std::filesystem::path& path) 
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (no == 1) {
       if (line.rfind("world,", 0) != 0)
-        core::fail_key(file, line_key(1), "expected the header 'world,n_points,path_length_m...', got '" +
+        fail_line(file, 1, "expected the header 'world,n_points,path_length_m...', got '" +
                                               core::quoted_value(line) + "'");
       continue;
     }
@@ -136,10 +138,10 @@ std::map<int, double> read_barn_path_lengths(const std::filesystem::path& path) 
     const double len = std::strtod(length.c_str(), &end);
     const bool length_ok = !length.empty() && *end == '\0' && std::isfinite(len) && len > 0.0;
     if (!world_ok || !length_ok)
-      core::fail_key(file, line_key(no), "expected 'WORLD,N,LENGTH_M,...' with a positive length, got '" +
+      fail_line(file, no, "expected 'WORLD,N,LENGTH_M,...' with a positive length, got '" +
                                              core::quoted_value(line) + "'");
     if (!lengths.emplace(static_cast<int>(w), len).second)
-      core::fail_key(file, line_key(no), "world " + std::to_string(w) + " is listed twice");
+      fail_line(file, no, "world " + std::to_string(w) + " is listed twice");
   }
   return lengths;
 }

@@ -178,6 +178,19 @@ const std::string kIntrinsicsOnly =
     "   dt: d\n   data: [ 537., 0., 639.5, 0., 537., 359.5, 0., 0., 1. ]\n"
     "distortion_coefficients: !!opencv-matrix\n   rows: 1\n   cols: 5\n   dt: d\n   data: [ 0., 0., 0., 0., 0. ]\n";
 
+// A one-row BARN map and its path length: the start and goal are free (the world has no walls).
+const std::string kBarnMap = "type octile\nheight 1\nwidth 3\nmap\n@..\n";
+std::vector<std::pair<std::string, std::string>> barn_files() {
+  return {{"maps/barn_000.map", kBarnMap}, {"paths/path_lengths.csv", "world,n,len\n0,2,10.0\n"}};
+}
+Case bench(std::string name, std::vector<std::string> extra, std::vector<std::pair<std::string, std::string>> files,
+           std::vector<std::string> says) {
+  std::vector<std::string> args = {"bench", "barn", "--out", "{d}/out"};
+  if (std::find(extra.begin(), extra.end(), "--maps") == extra.end()) extra.insert(extra.begin(), {"--maps", "{d}/maps"});
+  args.insert(args.end(), extra.begin(), extra.end());
+  return {std::move(name), std::move(args), std::move(files), std::move(says)};
+}
+
 std::vector<Case> catalogue() {
   std::vector<Case> c = {
       // ---- the command line as a whole
@@ -571,6 +584,31 @@ std::vector<Case> catalogue() {
        {{"f", "x"}}, {"--out", "f"}},
       {"RunOutputInTheWay", run_base_with({{8, "{d}/o"}}),
        {{"o/log.csv/", ""}}, {"--out", "log.csv", "in the way"}},
+      // ---- bench barn
+      bench("BenchMapsMissing", {"--maps", "{d}/none"}, {}, {"--maps", "none"}),
+      bench("BenchNoMapInTheFolder", {"--maps", "{d}/empty"}, {{"empty/", ""}}, {"--maps", "barn_NNN.map"}),
+      bench("BenchWorldAbsent", {"--worlds", "6"}, barn_files(), {"--worlds", "world 6"}),
+      bench("BenchWorldsNotNumbers", {"--worlds", "0,x"}, barn_files(), {"--worlds"}),
+      bench("BenchWorldsNegative", {"--worlds", "-6"}, barn_files(), {"--worlds"}),
+      bench("BenchMapBad", {}, {{"maps/barn_000.map", "type octile\nheight 2\nwidth 3\nmap\n@..\n.@\n"}, barn_files()[1]},
+            {"barn_000.map", "line 6", "2 characters"}),
+      bench("BenchPathLengthsAbsent", {}, {{"maps/barn_000.map", kBarnMap}}, {"--path-lengths", "path_lengths.csv"}),
+      bench("BenchPathLengthsLackTheWorld", {},
+            {{"maps/barn_000.map", kBarnMap}, {"paths/path_lengths.csv", "world,n,len\n6,2,10.0\n"}},
+            {"path_lengths.csv", "world 0"}),
+      bench("BenchPathLengthBad", {},
+            {{"maps/barn_000.map", kBarnMap}, {"paths/path_lengths.csv", "world,n,len\n0,2,-3\n"}},
+            {"path_lengths.csv", "line 2"}),
+      bench("BenchSensorUnknown", {"--sensor", "laser"}, barn_files(), {"--sensor", "laser"}),
+      bench("BenchSensorFovTooWide", {"--sensor", "400:10:3"}, barn_files(), {"--sensor", "400"}),
+      bench("BenchSensorNoRays", {"--sensor", "270:0:3"}, barn_files(), {"--sensor", "rays"}),
+      bench("BenchRobotRadiusZero", {"--robot-radius", "0"}, barn_files(), {"--robot-radius"}),
+      bench("BenchVmaxTooHigh", {"--v-max", "2"}, barn_files(), {"--v-max"}),
+      bench("BenchJobsZero", {"--jobs", "0"}, barn_files(), {"--jobs"}),
+      bench("BenchControllerUnknown", {"--controller", "dwa"}, barn_files(), {"--controller", "dwa"}),
+      bench("BenchOutputInTheWay", {}, [] { auto f = barn_files(); f.push_back({"out/results.csv/", ""}); return f; }(),
+            {"--out", "results.csv", "in the way"}),
+      {"BenchWithoutABenchmark", {"bench"}, {}, {"bench", "barn"}},
   };
   return c;
 }
