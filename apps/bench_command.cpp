@@ -10,6 +10,7 @@
 #include <iostream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <numbers>
 #include <regex>
 #include <sstream>
@@ -22,6 +23,7 @@
 #include "smbc/core/progress.hpp"
 #include "smbc/sim/barn.hpp"
 #include "smbc/sim/batch.hpp"
+#include "smbc/sim/trajectory_plot.hpp"
 
 namespace smbc::apps {
 
@@ -38,7 +40,10 @@ struct BarnOptions {
   std::string sensor = "ring";
   double v_max = 0.5;
   unsigned jobs = 0;
+  std::string config;  // controller: and robot: over the headline defaults
   std::string out = "out/barn";
+  std::string figures = "none";  // none, failed, all: trajectory figures in OUT/figures
+  bool radius_given = false, v_max_given = false;
 };
 
 // --sensor: "ring" (360 rays over the full circle, 3 m), "lidar270" (the challenge Jackal's 720
@@ -91,6 +96,25 @@ sim::Scenario barn_base(const BarnOptions& o, const sim::RangeSensorParams& sens
   robot.config.max_wheel_speed = 1.0;
   robot.config.max_wheel_accel = 2.0;
   base.robots = {robot};
+  return base;
+}
+
+// The headline defaults, then --config's maps, then the options given on the command line.
+sim::Scenario barn_setup(const BarnOptions& o, const sim::RangeSensorParams& sensor) {
+  sim::Scenario base = barn_base(o, sensor);
+  if (o.config.empty()) {
+    control::validate(base.controller, base.robots.front().config);  // the options' ranges keep it valid
+    return base;
+  }
+  control::RobotConfig& robot = base.robots.front().config;
+  sim::read_tuning_file(o.config, base.controller, robot);
+  if (o.radius_given) robot.body_radius = o.robot_radius;
+  if (o.v_max_given) base.controller.velocity.v_max = o.v_max;
+  try {
+    control::validate(base.controller, robot);
+  } catch (const core::InputError& e) {
+    core::fail_input(e.key() + ": " + e.problem() + " (with --config " + o.config + " and the options given)");
+  }
   return base;
 }
 
@@ -168,13 +192,24 @@ nlohmann::json summary_json(const BarnOptions& o, const sim::Scenario& base, con
   return j;
 }
 
+// The figure of one world's run: run again alone (a run is deterministic), its path recorded.
+std::vector<uchar> world_figure(const sim::Scenario& sc, const WorldRow& row) {
+  std::vector<std::vector<sim::PathSample>> paths(1);
+  sim::Simulation sim(sc);
+  const sim::SimResult res = sim.run([&](const sim::TickRecord& r) { paths[0].push_back({r.pose.position(), r.trace.a}); });
+  const std::string outcome = row.success() ? "success" : row.robot.collided ? "collision" : "timeout";
+  const std::string caption = "BARN world " + sc.name + " | " + std::string(control::to_string(sc.controller.kind)) +
+                              " | " + outcome + " | t = " + core::format_number(res.end_time, 4) + " s";
+  std::vector<uchar> png;
+  cv::imencode(".png", sim::plot_trajectories(sc, paths, res.end_time, caption, 60.0), png);
+  return png;
+}
+
 void run_barn(const BarnOptions& o) {
   std::string problem;
   const sim::RangeSensorParams sensor = parse_sensor(o.sensor, problem);
   if (!problem.empty()) core::fail_argument("--sensor", problem);
-  const sim::Scenario base = barn_base(o, sensor);
-  control::validate(base.controller, base.robots.front().config);  // the options' ranges keep it valid
-
+  const sim::Scenario base = barn_setup(o, sensor);
   const fs::path maps(o.maps);
   const std::vector<int> worlds = o.worlds.empty() ? all_worlds(maps) : o.worlds;
   const fs::path lengths_file = o.path_lengths.empty() ? maps.parent_path() / "paths" / "path_lengths.csv"
@@ -215,10 +250,25 @@ void run_barn(const BarnOptions& o) {
   const int signal = InterruptGuard::signal();
   const nlohmann::json summary = summary_json(o, base, rows, planned.size(), signal != 0);
   core::make_output_dir(out);
-  core::AtomicFile csv(out / "results.csv"), json(out / "summary.json");
-  csv.stream() << results_csv(rows);
-  json.stream() << summary.dump(2) << '\n';
-  core::AtomicFile::commit_all({&csv, &json});
+  std::vector<std::unique_ptr<core::AtomicFile>> files;
+  if (o.figures != "none" && !signal) {
+    core::make_output_dir(out / "figures");
+    for (std::size_t i = 0, r = 0; i < results.size(); ++i) {
+      if (!results[i]) continue;
+      const WorldRow& row = rows[r++];
+      if (o.figures == "failed" && row.success()) continue;
+      const std::vector<uchar> png = world_figure(scenarios[i], row);
+      files.push_back(std::make_unique<core::AtomicFile>(out / "figures" / ("world_" + std::to_string(row.world) + ".png")));
+      files.back()->stream().write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
+    }
+  }
+  files.push_back(std::make_unique<core::AtomicFile>(out / "results.csv"));
+  files.back()->stream() << results_csv(rows);
+  files.push_back(std::make_unique<core::AtomicFile>(out / "summary.json"));
+  files.back()->stream() << summary.dump(2) << '\n';
+  std::vector<core::AtomicFile*> all;
+  for (const auto& f : files) all.push_back(f.get());
+  core::AtomicFile::commit_all(all);
   std::cout << "bench barn: " << rows.size() << "/" << planned.size() << " worlds, success "
             << core::format_number(summary.value("success_rate", 0.0), 3) << ", collision "
             << core::format_number(summary.value("collision_rate", 0.0), 3) << ", timeout "
@@ -255,9 +305,19 @@ void add_bench_command(CLI::App& app) {
   barn->add_option("--sensor", o->sensor, "ring, lidar270, or FOV_DEG:RAYS:RANGE_M")
       ->check(parsed_by(parse_sensor, "SENSOR"))
       ->capture_default_str();
+  barn->add_option("--config", o->config,
+                   "YAML with controller: and robot: maps (the scenario file's keys) over the defaults")
+      ->check(CLI::ExistingFile);
+  barn->add_option("--figures", o->figures, "Trajectory figures in OUT/figures: none, failed or all")
+      ->check(CLI::IsMember({"none", "failed", "all"}))
+      ->capture_default_str();
   barn->add_option("--jobs", o->jobs, "Worlds run at once (default: one per core)")->check(CLI::Range(1u, 256u));
   barn->add_option("--out", o->out, "Output folder: results.csv, summary.json")->capture_default_str();
-  barn->callback([o] { run_barn(*o); });
+  barn->callback([o, barn] {
+    o->radius_given = barn->count("--robot-radius") > 0;
+    o->v_max_given = barn->count("--v-max") > 0;
+    run_barn(*o);
+  });
 }
 
 }  // namespace smbc::apps

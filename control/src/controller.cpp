@@ -56,6 +56,11 @@ void validate(const ControllerParams& p, const RobotConfig& r) {
   require(std::isfinite(p.velocity.obstacle_min_scale) && p.velocity.obstacle_min_scale > 0.0 &&
               p.velocity.obstacle_min_scale <= 1.0,
           "velocity.obstacle_min_scale", "must be in (0, 1]", p.velocity.obstacle_min_scale);
+  require(std::isfinite(p.velocity.turn_min_scale) && p.velocity.turn_min_scale > 0.0 && p.velocity.turn_min_scale <= 1.0,
+          "velocity.turn_min_scale", "must be in (0, 1]", p.velocity.turn_min_scale);
+  positive("velocity.turn_full", p.velocity.turn_full);
+  non_negative("oa.d_far", p.oa.d_far);
+  require(p.oa.d_far == 0.0 || p.oa.d_far > p.oa.d_safe, "oa.d_far", "must be 0 (off) or beyond d_safe", p.oa.d_far);
   non_negative("motion.d_r", p.motion.d_r);
   non_negative("motion.d_phi", p.motion.d_phi);
   positive("motion.lookahead", p.motion.lookahead);
@@ -69,6 +74,8 @@ ControllerParams effective(ControllerParams p) {
     p.oa.distance_addition = false;
     p.goal_mask = false;
     p.velocity.obstacle_min_scale = 1.0;
+    p.velocity.turn_min_scale = 1.0;
+    p.oa.d_far = 0.0;
   }
   return p;
 }
@@ -161,6 +168,7 @@ ControlOutput Controller::step(const ControlInput& in) {
     const double p = proximity(per.obstacles.min_range, params_.oa.d_safe, robot_.body_radius + params_.oa.stop_margin);
     v_ref *= 1.0 - (1.0 - params_.velocity.obstacle_min_scale) * p;
   }
+  v_ref *= turn_scale(params_.velocity, core::wrap_angle(out.trace.phi_ref - in.pose.yaw));
   out.trace.v_ref = v_ref;
   out.wheels = motion_.step(in.pose, v_ref, out.trace.phi_ref, in.dt, in.applied);
   return out;

@@ -13,6 +13,11 @@ double proximity(double min_range, double d_safe, double d_stop) {
   return std::clamp((d_safe - min_range) / (d_safe - d_stop), 0.0, 1.0);
 }
 
+double nearness(double min_range, double d_safe, double d_far) {
+  if (!(d_far > d_safe)) return 1.0;
+  return std::clamp((d_far - min_range) / (d_far - d_safe), 0.0, 1.0);
+}
+
 BehaviourOutput ObstacleAvoidance::step(const Perception& in) {
   const ObstacleForce& obs = in.obstacles;
   const double mag = obs.force.norm();
@@ -52,7 +57,8 @@ BehaviourOutput ObstacleAvoidance::step(const Perception& in) {
   phi_ = {u_phi, e_phi};
   const double theta_oa = heading_from_force_rates(u_r, u_phi, theta);  // eq. 16
 
-  const double a = avoidance_weight(velocity_force_angle(phi, obs.force), params_.weight);  // eq. 22
+  const double a = avoidance_weight(velocity_force_angle(phi, obs.force), params_.weight) *  // eq. 22
+                   nearness(obs.min_range, params_.d_safe, params_.d_far);
   return {core::wrap_half(theta_oa - theta), std::max(a, p)};
 }
 

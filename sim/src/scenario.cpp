@@ -166,6 +166,9 @@ constexpr std::pair<std::string_view, std::string_view> kControllerKeys[] = {
     {"velocity.v_max", "v_max"},
     {"velocity.accel", "accel"},
     {"velocity.obstacle_min_scale", "obstacle_min_scale"},
+    {"velocity.turn_min_scale", "turn_min_scale"},
+    {"velocity.turn_full", "turn_full_deg"},
+    {"oa.d_far", "d_far"},
     {"motion.d_r", "motion_d_r"},
     {"motion.d_phi", "motion_d_phi"},
     {"motion.lookahead", "lookahead"},
@@ -209,6 +212,9 @@ control::ControllerParams read_controller_params(core::MapReader& r, control::Co
   p.velocity.v_max = r.positive("v_max", p.velocity.v_max);
   p.velocity.accel = r.positive("accel", p.velocity.accel);
   p.velocity.obstacle_min_scale = r.positive("obstacle_min_scale", p.velocity.obstacle_min_scale);
+  p.velocity.turn_min_scale = r.positive("turn_min_scale", p.velocity.turn_min_scale);
+  p.velocity.turn_full = core::deg_to_rad(r.positive("turn_full_deg", core::rad_to_deg(p.velocity.turn_full)));
+  p.oa.d_far = r.non_negative("d_far", p.oa.d_far);
   p.motion.d_r = r.non_negative("motion_d_r", p.motion.d_r);
   p.motion.d_phi = r.non_negative("motion_d_phi", p.motion.d_phi);
   p.motion.lookahead = r.positive("lookahead", p.motion.lookahead);
@@ -260,6 +266,9 @@ std::string robots_yaml(const Scenario& sc, const YAML::Node& vision) {
   deg(out, "gamma_max_deg", c.oa.gamma_max);
   out << YAML::Key << "goal_mask" << YAML::Value << c.goal_mask;
   num(out, "obstacle_min_scale", c.velocity.obstacle_min_scale);
+  num(out, "turn_min_scale", c.velocity.turn_min_scale);
+  deg(out, "turn_full_deg", c.velocity.turn_full);
+  num(out, "d_far", c.oa.d_far);
   num(out, "motion_d_r", c.motion.d_r);
   num(out, "motion_d_phi", c.motion.d_phi);
   num(out, "lookahead", c.motion.lookahead);
@@ -408,6 +417,28 @@ RobotsFile load_robots_yaml(const std::filesystem::path& path) {
   }
   top.done();
   return out;
+}
+
+void read_tuning_file(const std::filesystem::path& path, control::ControllerParams& controller,
+                      control::RobotConfig& robot) {
+  const std::string file = path.string();
+  core::MapReader top(core::load_yaml_file(path), "", file);
+  if (YAML::Node c = top.optional_node("controller")) {
+    core::MapReader r(c, "controller", file);
+    controller = read_controller_params(r, controller);
+    r.done();
+  }
+  if (YAML::Node rn = top.optional_node("robot")) {
+    core::MapReader r(rn, "robot", file);
+    robot = read_robot_config(r, robot);
+    r.done();
+  }
+  top.done();
+  try {
+    control::validate(controller, robot);
+  } catch (const core::InputError& e) {
+    throw controller_error_in(e, file);
+  }
 }
 
 Scenario load_scenario(const std::filesystem::path& path) {

@@ -281,6 +281,12 @@ std::vector<Case> catalogue() {
       sim_file("ControllerUnknownType", scenario("controller: {type: dwa}\n"), {"'controller.type'", "'dwa'"}),
       sim_file("ControllerVmaxAboveTheWheels", scenario("controller: {v_max: 5}\n"), {"controller.v_max"}),
       sim_file("ControllerUnknownKey", scenario("controller: {k_magic: 1}\n"), {"k_magic"}),
+      sim_file("ControllerDFarInsideDSafe", scenario("controller: {d_far: 0.3}\n"), {"controller.d_far", "d_safe"}),
+      sim_file("ControllerTurnScaleAboveOne", scenario("controller: {turn_min_scale: 1.5}\n"),
+               {"controller.turn_min_scale"}),
+      bench("BenchConfigBadKey", {"--config", "{d}/c.yaml"},
+            [] { auto f = barn_files(); f.push_back({"c.yaml", "controller: {d_far: 0.2}\n"}); return f; }(),
+            {"c.yaml", "controller.d_far"}),
       sim_file("ControllerNegativeGain", scenario("controller: {k_att: -1}\n"), {"controller.k_att"}),
       sim_file("ControllerWeightUnknown", scenario("controller: {weight: cubic}\n"), {"'controller.weight'", "'cubic'"}),
       // ---- robots

@@ -127,3 +127,26 @@ TEST(ObstacleForce, Eq9PointsAwayAndFallsWithDistanceSquared) {
   const std::vector<RangeReading> r2{{0.0, 1.0, true}};
   EXPECT_NEAR(obstacle_force(r2, 0.0, 2.0).force.norm(), 8.0 / 4.0, 1e-12);
 }
+
+// The nearness fade (issue 10: with 3 m rays OA took the robot from DTG with nothing within 1.5 m):
+// full claim up to d_safe, none from d_far on, never increasing with distance; off at d_far = 0.
+TEST(ObstacleAvoidance, NearnessFadesTheClaimWithDistance) {
+  EXPECT_DOUBLE_EQ(nearness(0.3, 0.4, 1.5), 1.0);
+  EXPECT_DOUBLE_EQ(nearness(1.6, 0.4, 1.5), 0.0);
+  EXPECT_NEAR(nearness(0.95, 0.4, 1.5), 0.5, 1e-12);
+  for (double d = 0.0; d < 3.0; d += 0.01) {
+    EXPECT_GE(nearness(d, 0.4, 1.5), nearness(d + 0.01, 0.4, 1.5));
+    EXPECT_DOUBLE_EQ(nearness(d, 0.4, 0.0), 1.0);  // off
+  }
+  // In the layer: the same obstacle claims A near, A * nearness farther, nothing beyond d_far; the
+  // heading it asks for does not change.
+  ObstacleAvoidanceParams faded;
+  faded.d_far = 1.5;
+  for (double d : {0.5, 1.0, 1.4, 2.0}) {
+    ObstacleAvoidance with(faded), without(ObstacleAvoidanceParams{});
+    const Perception p = with_obstacle(0.0, 0.3, d);  // nearly dead ahead: A near 1
+    const BehaviourOutput a = with.step(p), b = without.step(p);
+    EXPECT_NEAR(a.claim, b.claim * nearness(d, faded.d_safe, faded.d_far), 1e-12) << d;
+    EXPECT_DOUBLE_EQ(a.dphi, b.dphi);
+  }
+}

@@ -31,3 +31,19 @@ TEST(VelocityProfile, BrakingStopsAtTheGoalWithinTheAcceleration) {
   EXPECT_LT(d, 1e-3);
   EXPECT_LE(worst, p.accel * 1.05);
 }
+
+// The turn slowdown: 1 straight on, turn_min_scale from turn_full on, never increasing with the
+// heading error, symmetric in its sign; off at turn_min_scale = 1.
+TEST(VelocityProfile, TurnScaleSlowsHardTurns) {
+  VelocityProfileParams p;
+  EXPECT_DOUBLE_EQ(turn_scale(p, 2.0), 1.0);  // off by default
+  p.turn_min_scale = 0.2;
+  EXPECT_DOUBLE_EQ(turn_scale(p, 0.0), 1.0);
+  EXPECT_DOUBLE_EQ(turn_scale(p, p.turn_full), 0.2);
+  EXPECT_DOUBLE_EQ(turn_scale(p, 3.0), 0.2);
+  EXPECT_NEAR(turn_scale(p, p.turn_full / 2), 0.6, 1e-12);
+  for (double e = 0.0; e < 3.1; e += 0.01) {
+    EXPECT_GE(turn_scale(p, e), turn_scale(p, e + 0.01));
+    EXPECT_DOUBLE_EQ(turn_scale(p, e), turn_scale(p, -e));
+  }
+}

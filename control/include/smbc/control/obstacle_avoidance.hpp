@@ -12,7 +12,8 @@
 //   5. theta_OA = atan(-u_r/u_phi) (eq. 16); Delta_phi = wrap_half(theta_OA - theta): eq. 16 prints
 //      phi - theta_OA, which steers into the obstacle (SPEC-control.md). With zero history and
 //      d_r = d_phi the step asks for half of (theta* - theta).
-//   6. Claim: A of eq. 22 from the angle between heading and F_obs.
+//   6. Claim: A of eq. 22 from the angle between heading and F_obs, faded by the nearest range when
+//      d_far is set (ours, not in the print).
 #pragma once
 
 #include "smbc/control/arbitration.hpp"
@@ -31,7 +32,14 @@ struct ObstacleAvoidanceParams {
   double stop_margin = 0.05;        // m, d_stop = body radius + stop_margin (rays miss the true
                                     // nearest point between them; 0.02 collided more often)
   double gamma_max = 1.0471975511965976;  // rad, extra turn away at d_stop (pi/3)
+  // Not in the paper: the claim A of eq. 22 fades with distance, full up to d_safe and 0 from d_far
+  // on, so that a long-range sensor's far hits do not take the robot from DTG with nothing near.
+  // 0 = off (A from the angle alone, as printed).
+  double d_far = 0.0;  // m
 };
+
+// Step 6's fade: 1 up to d_safe, linear to 0 at d_far; 1 everywhere when d_far is 0 (off).
+double nearness(double min_range, double d_safe, double d_far);
 
 // Step 3: how close the closest obstacle is, 0 at d_safe or beyond, 1 at d_stop or closer.
 double proximity(double min_range, double d_safe, double d_stop);

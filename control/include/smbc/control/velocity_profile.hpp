@@ -12,7 +12,18 @@ struct VelocityProfileParams {
   // Not in the paper (its section III.C suggests it): scale v_ref down to this fraction as
   // the closest obstacle approaches the stop distance. 1 = off, as in the paper.
   double obstacle_min_scale = 1.0;
+  // Not in the paper (after nav2's regulated pure pursuit): scale v_ref down to this fraction as the
+  // heading error |phi_ref - phi| grows to turn_full, so that a hard turn is made on a tight arc,
+  // not a wide one that sweeps the body's side into what it turns away from. 1 = off.
+  double turn_min_scale = 1.0;
+  double turn_full = 1.5707963267948966;  // rad, heading error of the full slowdown (pi/2)
 };
+
+// The turn slowdown: 1 at no heading error, linear down to turn_min_scale at turn_full and beyond.
+inline double turn_scale(const VelocityProfileParams& p, double heading_error) {
+  const double f = std::clamp(std::abs(heading_error) / p.turn_full, 0.0, 1.0);
+  return 1.0 - (1.0 - p.turn_min_scale) * f;
+}
 
 // Eq. 24 prints min(a*t, v_max*sqrt(2*a*d)), which mixes m/s with m^(3/2)/s^(3/2). Our
 // reading is the trapezoid it describes in words: accelerate at a from t_i, cruise at

@@ -99,6 +99,12 @@ struct RobotsFile {
 // Reads robots.yaml as robots_yaml writes it; throws core::InputError with file, key and problem.
 RobotsFile load_robots_yaml(const std::filesystem::path& file);
 
+// A file of `controller:` and `robot:` maps (both optional, in the scenario file's keys) read over
+// `controller` and `robot`, which are then validated together: a benchmark's tuning. Throws
+// core::InputError with file, key and problem.
+void read_tuning_file(const std::filesystem::path& file, control::ControllerParams& controller,
+                      control::RobotConfig& robot);
+
 // Checks that depend on the whole scenario (starts free, goals inside the arena and free,
 // limits consistent). Errors name RobotSpec::start_from / goal_from. Throws core::InputError.
 void validate_scenario(const Scenario& s);
