@@ -3,10 +3,14 @@
 // with the task's rules; on an empty world of our own, the run succeeds in the time it must take.
 #include <gtest/gtest.h>
 
+#include <csignal>
+#include <cstdio>
 #include <filesystem>
+#include <thread>
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "child_process.hpp"
 #include "test_support.hpp"
 
 namespace {
@@ -80,4 +84,33 @@ TEST(BenchBarn, AnEmptyWorldSucceedsInAboutTwentySeconds) {
   EXPECT_LT(t.number(0, "time_s"), 20.5);
   EXPECT_NEAR(t.number(0, "metric"), 5.0 / t.number(0, "time_s"), 1e-4);
   EXPECT_NEAR(t.number(0, "path_length_m"), 9.0, 0.05);
+}
+
+// SIGINT in the middle of a batch: exit 130, the worlds finished are written (their rows and the
+// summary agree, marked interrupted), and no temporary file is left.
+TEST(BenchBarn, SigintWritesTheWorldsFinished) {
+  TempDir d;
+  fs::create_directories(d.path() / "maps");
+  fs::create_directories(d.path() / "paths");
+  std::string lengths = "world,n,len\n";
+  const int worlds = 400;  // about 0.1 s each in release: far more than the wait below
+  for (int w = 0; w < worlds; ++w) {
+    char name[32];
+    std::snprintf(name, sizeof name, "barn_%03d.map", w);
+    write_text(d.path() / "maps" / name, "type octile\nheight 1\nwidth 30\nmap\n" + std::string(30, '.') + "\n");
+    lengths += std::to_string(w) + ",2,10.0\n";
+  }
+  write_text(d.path() / "paths" / "path_lengths.csv", lengths);
+  const fs::path out = d.path() / "out";
+  Child c = spawn("bench barn --maps " + quote((d.path() / "maps").string()) + " --out " + quote(out.string()),
+                  d.path() / "stdout.txt", d.path() / "stderr.txt");
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  ::kill(c.pid(), SIGINT);
+  EXPECT_EQ(c.wait_exit(), 130) << read_text(d.path() / "stderr.txt");
+  const nlohmann::json s = summary_of(out);
+  EXPECT_EQ(s["interrupted"], true);
+  EXPECT_EQ(s["worlds_planned"], worlds);
+  EXPECT_LT(s["worlds_run"].get<int>(), worlds);
+  EXPECT_EQ(read_table(out / "results.csv").rows.size(), s["worlds_run"].get<std::size_t>());
+  expect_no_temp_files(out);
 }
