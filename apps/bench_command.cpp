@@ -235,6 +235,7 @@ void run_barn(const BarnOptions& o) {
 
   const fs::path out(o.out);
   core::check_output_dir(out, {"results.csv", "summary.json"});
+  if (o.figures != "none") core::check_output_dir(out / "figures", {});
   InterruptGuard guard;
   core::Progress progress("bench barn", scenarios.size(), "worlds");
   const auto results = sim::run_batch(

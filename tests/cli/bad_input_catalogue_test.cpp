@@ -614,6 +614,8 @@ std::vector<Case> catalogue() {
       bench("BenchControllerUnknown", {"--controller", "dwa"}, barn_files(), {"--controller", "dwa"}),
       bench("BenchOutputInTheWay", {}, [] { auto f = barn_files(); f.push_back({"out/results.csv/", ""}); return f; }(),
             {"--out", "results.csv", "in the way"}),
+      bench("BenchFiguresFolderIsAFile", {"--figures", "failed"},
+            [] { auto f = barn_files(); f.push_back({"out/figures", "x"}); return f; }(), {"--out", "figures"}),
       {"BenchWithoutABenchmark", {"bench"}, {}, {"bench", "barn"}},
   };
   return c;
