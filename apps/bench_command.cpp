@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -23,6 +24,7 @@
 #include "smbc/core/progress.hpp"
 #include "smbc/sim/barn.hpp"
 #include "smbc/sim/batch.hpp"
+#include "smbc/sim/suites.hpp"
 #include "smbc/sim/trajectory_plot.hpp"
 
 namespace smbc::apps {
@@ -31,19 +33,29 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct BarnOptions {
+// What both benchmarks take.
+struct BenchOptions {
+  std::string controller = "smc";
+  std::string config;  // controller: and robot: over the defaults
+  unsigned jobs = 0;
+  std::string out;
+  std::string figures = "none";  // none, failed, all: trajectory figures in OUT/figures
+};
+
+struct BarnOptions : BenchOptions {
   std::string maps;
   std::vector<int> worlds;
   std::string path_lengths;  // empty: MAPS/../paths/path_lengths.csv
-  std::string controller = "smc";
   double robot_radius = 0.25;
   std::string sensor = "ring";
   double v_max = 0.5;
-  unsigned jobs = 0;
-  std::string config;  // controller: and robot: over the headline defaults
-  std::string out = "out/barn";
-  std::string figures = "none";  // none, failed, all: trajectory figures in OUT/figures
   bool radius_given = false, v_max_given = false;
+};
+
+struct SuiteOptions : BenchOptions {
+  std::string suite;
+  int count = 20;
+  std::int64_t seed = 1;
 };
 
 // --sensor: "ring" (360 rays over the full circle, 3 m), "lidar270" (the challenge Jackal's 720
@@ -138,71 +150,157 @@ std::vector<int> all_worlds(const fs::path& dir) {
   return worlds;
 }
 
-struct WorldRow {
-  int world = 0;
-  sim::RobotResult robot;
-  double optimal_time_s = 0.0;
-  bool success() const { return robot.reached && !robot.collided; }
-  bool timeout() const { return !robot.reached && !robot.collided; }
-  double metric() const { return sim::barn_metric(success(), robot.time_s, optimal_time_s); }
+// One episode of a benchmark: a world, its reference and, once run, the outcome of all its robots.
+struct Row {
+  std::string world;
+  double optimal_time_s = 0.0;  // t_opt of the metric
+  double shortest_m = 0.0;      // m, the reference path (mean over robots)
+  bool reached = false;         // every robot
+  bool collided = false;        // any robot
+  double time_s = 0.0;          // s, the last robot's
+  double path_length_m = 0.0;   // m, mean over robots
+  bool success() const { return reached && !collided; }
+  bool timeout() const { return !reached && !collided; }
+  double metric() const { return sim::barn_metric(success(), time_s, optimal_time_s); }
 };
 
-std::string results_csv(const std::vector<WorldRow>& rows) {
+Row with_result(Row row, const sim::SimResult& res) {
+  row.reached = res.all_reached();
+  row.collided = res.any_collision();
+  for (const sim::RobotResult& r : res.robots) {
+    row.time_s = std::max(row.time_s, r.time_s);
+    row.path_length_m += r.path_length_m / static_cast<double>(res.robots.size());
+  }
+  return row;
+}
+
+std::string results_csv(const std::vector<Row>& rows) {
   std::ostringstream csv;
   csv << "world,success,collided,timeout,time_s,path_length_m,metric\n";
-  for (const WorldRow& r : rows)
-    csv << r.world << ',' << r.success() << ',' << r.robot.collided << ',' << r.timeout() << ','
-        << core::format_number(r.robot.time_s, 6) << ',' << core::format_number(r.robot.path_length_m, 6) << ','
+  for (const Row& r : rows)
+    csv << r.world << ',' << r.success() << ',' << r.collided << ',' << r.timeout() << ','
+        << core::format_number(r.time_s, 6) << ',' << core::format_number(r.path_length_m, 6) << ','
         << core::format_number(r.metric(), 6) << '\n';
   return csv.str();
 }
 
-nlohmann::json summary_json(const BarnOptions& o, const sim::Scenario& base, const std::vector<WorldRow>& rows,
-                            std::size_t planned, bool interrupted) {
+// Rates, mean time over successes, mean metric and mean path ratio (path / reference, successes) of rows.
+nlohmann::json rates(const std::vector<const Row*>& rows) {
   nlohmann::json j;
   const double n = static_cast<double>(rows.size());
   int success = 0, collided = 0, timeout = 0;
-  double time_sum = 0.0, metric_sum = 0.0;
-  for (const WorldRow& r : rows) {
-    success += r.success();
-    collided += r.robot.collided;
-    timeout += r.timeout();
-    if (r.success()) time_sum += r.robot.time_s;
-    metric_sum += r.metric();
+  double time_sum = 0.0, metric_sum = 0.0, ratio_sum = 0.0;
+  for (const Row* r : rows) {
+    success += r->success();
+    collided += r->collided;
+    timeout += r->timeout();
+    metric_sum += r->metric();
+    if (r->success()) {
+      time_sum += r->time_s;
+      ratio_sum += r->path_length_m / r->shortest_m;
+    }
   }
-  j["benchmark"] = "barn";
-  j["controller"] = o.controller;
-  j["worlds_planned"] = planned;
-  j["worlds_run"] = rows.size();
-  j["interrupted"] = interrupted;
-  j["success_rate"] = rows.empty() ? nlohmann::json() : nlohmann::json(success / n);
-  j["collision_rate"] = rows.empty() ? nlohmann::json() : nlohmann::json(collided / n);
-  j["timeout_rate"] = rows.empty() ? nlohmann::json() : nlohmann::json(timeout / n);
-  j["mean_time_s"] = success ? nlohmann::json(time_sum / success) : nlohmann::json();  // over successes
-  j["mean_metric"] = rows.empty() ? nlohmann::json() : nlohmann::json(metric_sum / n);
-  const control::RobotConfig& rc = base.robots.front().config;
-  j["robot"] = {{"body_radius_m", rc.body_radius},     {"axle_length_m", rc.axle_length},
-                {"max_wheel_speed_mps", rc.max_wheel_speed}, {"max_wheel_accel_mps2", rc.max_wheel_accel},
-                {"v_max_mps", base.controller.velocity.v_max}};
-  j["sensor"] = {{"spec", o.sensor},
-                 {"rays", base.sensor.rays},
-                 {"fov_deg", core::rad_to_deg(std::min(base.sensor.fov, 2.0 * std::numbers::pi))},
-                 {"max_range_m", base.sensor.max_range}};
-  j["task"] = {{"duration_s", sim::BarnTask{}.duration}, {"success_radius_m", sim::BarnTask{}.success_radius}};
+  const auto per = [&](double v, double count) { return count > 0 ? nlohmann::json(v / count) : nlohmann::json(); };
+  j["episodes"] = rows.size();
+  j["success_rate"] = per(success, n);
+  j["collision_rate"] = per(collided, n);
+  j["timeout_rate"] = per(timeout, n);
+  j["mean_time_s"] = per(time_sum, success);
+  j["mean_metric"] = per(metric_sum, n);
+  j["mean_path_ratio"] = per(ratio_sum, success);
   return j;
 }
 
-// The figure of one world's run: run again alone (a run is deterministic), its path recorded.
-std::vector<uchar> world_figure(const sim::Scenario& sc, const WorldRow& row) {
-  std::vector<std::vector<sim::PathSample>> paths(1);
+nlohmann::json robot_json(const sim::Scenario& sc) {
+  const control::RobotConfig& rc = sc.robots.front().config;
+  return {{"body_radius_m", rc.body_radius},         {"axle_length_m", rc.axle_length},
+          {"max_wheel_speed_mps", rc.max_wheel_speed}, {"max_wheel_accel_mps2", rc.max_wheel_accel},
+          {"v_max_mps", sc.controller.velocity.v_max}};
+}
+
+nlohmann::json sensor_json(const sim::RangeSensorParams& s) {
+  return {{"rays", s.rays},
+          {"fov_deg", core::rad_to_deg(std::min(s.fov, 2.0 * std::numbers::pi))},
+          {"max_range_m", s.max_range}};
+}
+
+// The figure of one world's run: run again alone (a run is deterministic), its paths recorded.
+std::vector<uchar> world_figure(const sim::Scenario& sc, const Row& row) {
+  std::vector<std::vector<sim::PathSample>> paths(sc.robots.size());
   sim::Simulation sim(sc);
-  const sim::SimResult res = sim.run([&](const sim::TickRecord& r) { paths[0].push_back({r.pose.position(), r.trace.a}); });
-  const std::string outcome = row.success() ? "success" : row.robot.collided ? "collision" : "timeout";
-  const std::string caption = "BARN world " + sc.name + " | " + std::string(control::to_string(sc.controller.kind)) +
-                              " | " + outcome + " | t = " + core::format_number(res.end_time, 4) + " s";
+  const sim::SimResult res =
+      sim.run([&](const sim::TickRecord& r) { paths[r.robot].push_back({r.pose.position(), r.trace.a}); });
+  const std::string outcome = row.success() ? "success" : row.collided ? "collision" : "timeout";
+  const std::string caption = sc.name + " | " + std::string(control::to_string(sc.controller.kind)) + " | " +
+                              outcome + " | t = " + core::format_number(res.end_time, 4) + " s";
   std::vector<uchar> png;
   cv::imencode(".png", sim::plot_trajectories(sc, paths, res.end_time, caption, 60.0), png);
   return png;
+}
+
+// Runs the episodes on all cores and writes results.csv, summary.json (`meta` plus the rates, and
+// with `halves` the rates of the even episodes, tuned on, and the odd ones, held out) and the
+// figures, all committed together; then the stdout line. SIGINT/SIGTERM: what finished, marked.
+void run_and_write(const std::string& label, const std::vector<sim::Scenario>& scenarios, const std::vector<Row>& planned,
+                   nlohmann::json meta, bool halves, const BenchOptions& o) {
+  const fs::path out(o.out);
+  core::check_output_dir(out, {"results.csv", "summary.json"});
+  if (o.figures != "none") core::check_output_dir(out / "figures", {});
+  InterruptGuard guard;
+  core::Progress progress(label, scenarios.size(), "worlds");
+  const auto results = sim::run_batch(
+      scenarios, o.jobs, [] { return InterruptGuard::signal() != 0; }, [&](std::size_t done) { progress.update(done); });
+  progress.clear();
+
+  std::vector<Row> rows;
+  std::vector<std::size_t> ran;  // index into scenarios of every row
+  std::vector<const Row*> all_rows, even, odd;
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    if (!results[i]) continue;
+    rows.push_back(with_result(planned[i], *results[i]));
+    ran.push_back(i);
+  }
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    all_rows.push_back(&rows[r]);
+    (ran[r] % 2 == 0 ? even : odd).push_back(&rows[r]);
+  }
+  const int signal = InterruptGuard::signal();
+  nlohmann::json summary = std::move(meta);
+  summary["controller"] = o.controller;
+  summary["worlds_planned"] = planned.size();
+  summary["worlds_run"] = rows.size();
+  summary["interrupted"] = signal != 0;
+  summary.update(rates(all_rows));
+  if (halves) {
+    summary["tune"] = rates(even);
+    summary["held_out"] = rates(odd);
+  }
+
+  core::make_output_dir(out);
+  std::vector<std::unique_ptr<core::AtomicFile>> files;
+  if (o.figures != "none" && !signal) {
+    core::make_output_dir(out / "figures");
+    for (std::size_t r = 0; r < rows.size(); ++r) {
+      if (o.figures == "failed" && rows[r].success()) continue;
+      const std::vector<uchar> png = world_figure(scenarios[ran[r]], rows[r]);
+      files.push_back(std::make_unique<core::AtomicFile>(out / "figures" / ("world_" + rows[r].world + ".png")));
+      files.back()->stream().write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
+    }
+  }
+  files.push_back(std::make_unique<core::AtomicFile>(out / "results.csv"));
+  files.back()->stream() << results_csv(rows);
+  files.push_back(std::make_unique<core::AtomicFile>(out / "summary.json"));
+  files.back()->stream() << summary.dump(2) << '\n';
+  std::vector<core::AtomicFile*> all;
+  for (const auto& f : files) all.push_back(f.get());
+  core::AtomicFile::commit_all(all);
+  const auto rate = [&](const char* key) {
+    return summary[key].is_null() ? std::string("-") : core::format_number(summary[key].get<double>(), 3);
+  };
+  std::cout << label << ": " << rows.size() << "/" << planned.size() << " worlds, success " << rate("success_rate")
+            << ", collision " << rate("collision_rate") << ", timeout " << rate("timeout_rate") << ", metric "
+            << rate("mean_metric") << " (" << (out / "results.csv").string() << ")\n";
+  if (signal) throw Interrupted(signal);
 }
 
 void run_barn(const BarnOptions& o) {
@@ -220,7 +318,7 @@ void run_barn(const BarnOptions& o) {
   const std::map<int, double> lengths = sim::read_barn_path_lengths(lengths_file);
 
   std::vector<sim::Scenario> scenarios;
-  std::vector<WorldRow> planned;
+  std::vector<Row> planned;
   for (int w : worlds) {
     const fs::path file = maps / world_file_name(w);
     if (!fs::exists(file)) core::fail_argument("--worlds", "world " + std::to_string(w) + ": no file '" + file.string() + "'");
@@ -230,53 +328,64 @@ void run_barn(const BarnOptions& o) {
     scenarios.push_back(sim::barn_scenario(base, sim::read_moving_ai_map(file), std::to_string(w)));
     scenarios.back().source = file.string();
     sim::validate_scenario(scenarios.back());
-    planned.push_back({w, {}, length->second / 2.0});  // t_opt at the metric's 2 m/s
+    Row row;
+    row.world = std::to_string(w);
+    row.optimal_time_s = length->second / 2.0;  // t_opt at the metric's 2 m/s
+    row.shortest_m = length->second;
+    planned.push_back(row);
   }
+  nlohmann::json meta;
+  meta["benchmark"] = "barn";
+  meta["robot"] = robot_json(base);
+  meta["sensor"] = sensor_json(base.sensor);
+  meta["sensor"]["spec"] = o.sensor;
+  meta["task"] = {{"duration_s", sim::BarnTask{}.duration}, {"success_radius_m", sim::BarnTask{}.success_radius}};
+  run_and_write("bench barn", scenarios, planned, std::move(meta), false, o);
+}
 
-  const fs::path out(o.out);
-  core::check_output_dir(out, {"results.csv", "summary.json"});
-  if (o.figures != "none") core::check_output_dir(out / "figures", {});
-  InterruptGuard guard;
-  core::Progress progress("bench barn", scenarios.size(), "worlds");
-  const auto results = sim::run_batch(
-      scenarios, o.jobs, [] { return InterruptGuard::signal() != 0; }, [&](std::size_t done) { progress.update(done); });
-  progress.clear();
+// Seeded suites of our own (sim/suites.hpp): the paper's robot, the controller and --config's maps.
+void run_suite(const SuiteOptions& o) {
+  const sim::Suite suite = *sim::kSuiteNames.parse(o.suite);
+  auto episodes = sim::make_suite(suite, o.count, static_cast<std::uint64_t>(o.seed));
+  std::vector<sim::Scenario> scenarios;
+  std::vector<Row> planned;
+  for (sim::SuiteEpisode& e : episodes) {
+    sim::Scenario& sc = e.scenario;
+    sc.controller.kind = *control::parse_controller_kind(o.controller);
+    control::RobotConfig robot = sc.robots.front().config;
+    if (!o.config.empty()) sim::read_tuning_file(o.config, sc.controller, robot);
+    for (sim::RobotSpec& r : sc.robots) r.config = robot;
+    sc.source = o.suite + " suite";
+    sim::validate_scenario(sc);
+    Row row;
+    row.world = std::to_string(planned.size());
+    row.shortest_m = e.shortest_m;
+    row.optimal_time_s = e.shortest_m / sc.controller.velocity.v_max;
+    planned.push_back(row);
+    scenarios.push_back(std::move(sc));
+  }
+  nlohmann::json meta;
+  meta["benchmark"] = "suite " + o.suite;
+  meta["count"] = o.count;
+  meta["seed"] = o.seed;
+  meta["robot"] = robot_json(scenarios.front());
+  meta["sensor"] = sensor_json(scenarios.front().sensor);
+  run_and_write("bench suite " + o.suite, scenarios, planned, std::move(meta), true, o);
+}
 
-  std::vector<WorldRow> rows;
-  for (std::size_t i = 0; i < results.size(); ++i) {
-    if (!results[i]) continue;
-    rows.push_back(planned[i]);
-    rows.back().robot = results[i]->robots.front();
-  }
-  const int signal = InterruptGuard::signal();
-  const nlohmann::json summary = summary_json(o, base, rows, planned.size(), signal != 0);
-  core::make_output_dir(out);
-  std::vector<std::unique_ptr<core::AtomicFile>> files;
-  if (o.figures != "none" && !signal) {
-    core::make_output_dir(out / "figures");
-    for (std::size_t i = 0, r = 0; i < results.size(); ++i) {
-      if (!results[i]) continue;
-      const WorldRow& row = rows[r++];
-      if (o.figures == "failed" && row.success()) continue;
-      const std::vector<uchar> png = world_figure(scenarios[i], row);
-      files.push_back(std::make_unique<core::AtomicFile>(out / "figures" / ("world_" + std::to_string(row.world) + ".png")));
-      files.back()->stream().write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
-    }
-  }
-  files.push_back(std::make_unique<core::AtomicFile>(out / "results.csv"));
-  files.back()->stream() << results_csv(rows);
-  files.push_back(std::make_unique<core::AtomicFile>(out / "summary.json"));
-  files.back()->stream() << summary.dump(2) << '\n';
-  std::vector<core::AtomicFile*> all;
-  for (const auto& f : files) all.push_back(f.get());
-  core::AtomicFile::commit_all(all);
-  std::cout << "bench barn: " << rows.size() << "/" << planned.size() << " worlds, success "
-            << core::format_number(summary.value("success_rate", 0.0), 3) << ", collision "
-            << core::format_number(summary.value("collision_rate", 0.0), 3) << ", timeout "
-            << core::format_number(summary.value("timeout_rate", 0.0), 3) << ", metric "
-            << core::format_number(summary.value("mean_metric", 0.0), 4) << " (" << (out / "results.csv").string()
-            << ")\n";
-  if (signal) throw Interrupted(signal);
+// The options both benchmarks have.
+void add_common_options(CLI::App* sub, BenchOptions& o) {
+  sub->add_option("--controller", o.controller, "Controller")
+      ->check(CLI::IsMember(control::kControllerKindNames.all()))
+      ->capture_default_str();
+  sub->add_option("--config", o.config,
+                  "YAML with controller: and robot: maps (the scenario file's keys) over the defaults")
+      ->check(CLI::ExistingFile);
+  sub->add_option("--figures", o.figures, "Trajectory figures in OUT/figures: none, failed or all")
+      ->check(CLI::IsMember({"none", "failed", "all"}))
+      ->capture_default_str();
+  sub->add_option("--jobs", o.jobs, "Worlds run at once (default: one per core)")->check(CLI::Range(1u, 256u));
+  sub->add_option("--out", o.out, "Output folder: results.csv, summary.json")->capture_default_str();
 }
 
 }  // namespace
@@ -296,9 +405,6 @@ void add_bench_command(CLI::App& app) {
   barn->add_option("--path-lengths", o->path_lengths,
                    "The reference path lengths for the metric (default: MAPS/../paths/path_lengths.csv)")
       ->check(CLI::ExistingFile);
-  barn->add_option("--controller", o->controller, "Controller")
-      ->check(CLI::IsMember(control::kControllerKindNames.all()))
-      ->capture_default_str();
   barn->add_option("--robot-radius", o->robot_radius, "Radius of the robot's disc (m)")
       ->check(number_in(0.01, 1.0))
       ->capture_default_str();
@@ -306,19 +412,26 @@ void add_bench_command(CLI::App& app) {
   barn->add_option("--sensor", o->sensor, "ring, lidar270, or FOV_DEG:RAYS:RANGE_M")
       ->check(parsed_by(parse_sensor, "SENSOR"))
       ->capture_default_str();
-  barn->add_option("--config", o->config,
-                   "YAML with controller: and robot: maps (the scenario file's keys) over the defaults")
-      ->check(CLI::ExistingFile);
-  barn->add_option("--figures", o->figures, "Trajectory figures in OUT/figures: none, failed or all")
-      ->check(CLI::IsMember({"none", "failed", "all"}))
-      ->capture_default_str();
-  barn->add_option("--jobs", o->jobs, "Worlds run at once (default: one per core)")->check(CLI::Range(1u, 256u));
-  barn->add_option("--out", o->out, "Output folder: results.csv, summary.json")->capture_default_str();
+  o->out = "out/barn";
+  add_common_options(barn, *o);
   barn->callback([o, barn] {
     o->radius_given = barn->count("--robot-radius") > 0;
     o->v_max_given = barn->count("--v-max") > 0;
     run_barn(*o);
   });
+
+  auto so = std::make_shared<SuiteOptions>();
+  CLI::App* suite = bench->add_subcommand("suite", "A seeded suite of our own: random, rooms, moving or swaps");
+  suite->add_option("name", so->suite, "random, rooms, moving or swaps")
+      ->required()
+      ->check(CLI::IsMember(sim::kSuiteNames.all()));
+  suite->add_option("--count", so->count, "Episodes")->check(CLI::Range(1, 10000))->capture_default_str();
+  suite->add_option("--seed", so->seed, "Seed of the generator (episode k draws from (seed, k))")
+      ->check(CLI::Range(std::int64_t{0}, std::numeric_limits<std::int64_t>::max(), "NONNEGATIVE"))
+      ->capture_default_str();
+  so->out = "out/suite";
+  add_common_options(suite, *so);
+  suite->callback([so] { run_suite(*so); });
 }
 
 }  // namespace smbc::apps

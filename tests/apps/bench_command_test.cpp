@@ -114,3 +114,32 @@ TEST(BenchBarn, SigintWritesTheWorldsFinished) {
   EXPECT_EQ(read_table(out / "results.csv").rows.size(), s["worlds_run"].get<std::size_t>());
   expect_no_temp_files(out);
 }
+
+// A small suite end to end: one row per episode, the halves (even episodes tuned on, odd held out)
+// add up to the whole, and the same seed gives the same results.
+TEST(BenchSuite, RowsHalvesAndSeeds) {
+  TempDir d;
+  const auto suite = [&](const std::string& name, const std::string& extra) {
+    return run("bench suite swaps --count 6 --jobs 2 --out " + quote((d.path() / name).string()) + " " + extra);
+  };
+  const RunResult a = suite("a", "--seed 4"), b = suite("b", "--seed 4");
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  ASSERT_EQ(b.exit_code, 0) << b.err;
+  EXPECT_EQ(read_text(d.path() / "a" / "results.csv"), read_text(d.path() / "b" / "results.csv"));
+  const Table t = read_table(d.path() / "a" / "results.csv");
+  ASSERT_EQ(t.rows.size(), 6u);
+  const nlohmann::json s = summary_of(d.path() / "a");
+  EXPECT_EQ(s["benchmark"], "suite swaps");
+  EXPECT_EQ(s["tune"]["episodes"], 3);
+  EXPECT_EQ(s["held_out"]["episodes"], 3);
+  double successes = 0, even = 0;
+  for (std::size_t i = 0; i < 6; ++i) {
+    successes += t.number(i, "success");
+    if (i % 2 == 0) even += t.number(i, "success");
+  }
+  EXPECT_DOUBLE_EQ(s["success_rate"].get<double>(), successes / 6);
+  EXPECT_DOUBLE_EQ(s["tune"]["success_rate"].get<double>(), even / 3);
+  if (successes > 0) {
+    EXPECT_GE(s["mean_path_ratio"].get<double>(), 0.9);  // about the straight line at least
+  }
+}

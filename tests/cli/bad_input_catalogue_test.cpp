@@ -616,6 +616,13 @@ std::vector<Case> catalogue() {
             {"--out", "results.csv", "in the way"}),
       bench("BenchFiguresFolderIsAFile", {"--figures", "failed"},
             [] { auto f = barn_files(); f.push_back({"out/figures", "x"}); return f; }(), {"--out", "figures"}),
+      {"BenchSuiteUnknown", {"bench", "suite", "mazes", "--out", "{d}/out"}, {}, {"mazes", "random"}},
+      {"BenchSuiteCountZero", {"bench", "suite", "random", "--count", "0", "--out", "{d}/out"}, {}, {"--count"}},
+      {"BenchSuiteSeedNegative", {"bench", "suite", "random", "--seed", "-1", "--out", "{d}/out"}, {}, {"--seed"}},
+      {"BenchSuiteConfigBad", {"bench", "suite", "rooms", "--count", "1", "--config", "{d}/c.yaml", "--out", "{d}/out"},
+       {{"c.yaml", "controller: {v_max: 9}\n"}}, {"c.yaml", "controller.v_max"}},
+      {"BenchSuiteOutputInTheWay", {"bench", "suite", "rooms", "--count", "1", "--out", "{d}/out"},
+       {{"out/summary.json/", ""}}, {"--out", "summary.json", "in the way"}},
       {"BenchWithoutABenchmark", {"bench"}, {}, {"bench", "barn"}},
   };
   return c;
