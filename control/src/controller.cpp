@@ -83,7 +83,7 @@ ControllerParams effective(ControllerParams p) {
 }  // namespace
 
 Controller::Controller(const ControllerParams& params, const RobotConfig& robot)
-    : params_(effective(params)), robot_(robot), motion_(params_.motion, robot, params_.velocity.v_max) {
+    : params_(effective(params)), robot_(robot), motion_(params_.motion, robot) {
   // The stack, highest priority first: one line per layer.
   if (params_.kind == ControllerKind::PotentialField) {
     add_layer(std::make_unique<PotentialField>(params_.dtg.k_att));

@@ -8,9 +8,7 @@
 //      sigma_phi = wrap(phi_corr - phi).
 //   4. One sliding-mode step per channel (eq. 7 with b = 1/2 for u1, b = 1/L for u2, eq. 5).
 //   5. Wheel references from u1, u2 (eq. 8, sign erratum corrected), saturated to the robot's
-//      wheel speed and acceleration limits, turning first, and the body's speed to the cruise speed:
-//      the distance loop closes a lagging reference point's error on top of v_ref, which asked a
-//      Jackal-sized robot for 0.9 m/s at v_max 0.5 (issue 10). The applied u feeds the next step.
+//      wheel speed and acceleration limits, turning first; the applied u feeds the next step.
 #pragma once
 
 #include <optional>
@@ -32,9 +30,7 @@ struct MotionControllerParams {
 
 class MotionController {
  public:
-  // speed_limit: m/s, the body's |v| at most this (the velocity profile's v_max); the wheels' own
-  // limit when larger.
-  MotionController(const MotionControllerParams& params, const RobotConfig& robot, double speed_limit);
+  MotionController(const MotionControllerParams& params, const RobotConfig& robot);
 
   // One control period. Returns wheel speed references within the robot's limits. applied: the
   // wheel speeds the robot really ran at since the last step, when measured; else the last
@@ -50,18 +46,14 @@ class MotionController {
  private:
   MotionControllerParams params_;
   RobotConfig robot_;
-  double speed_limit_;
   bool started_ = false;
   Vec2 ref_ = Vec2::Zero();
   SmcChannel u1_, u2_;
   WheelSpeeds last_;
 };
 
-// Saturates wheel controls to |v_R|, |v_L| <= max_wheel_speed, keeping u2 (turning) first, and the
-// body's speed |u1/2| to speed_limit, then limits the change from `last` to max_wheel_accel*dt per
-// wheel. From a `last` within both limits, the result is within them too: each wheel lands between
-// its last and its saturated reference, so the mean speed lands between theirs.
-WheelSpeeds saturate_wheels(const WheelControls& u, const WheelSpeeds& last, const RobotConfig& robot, double dt,
-                            double speed_limit);
+// Saturates wheel controls to |v_R|, |v_L| <= max_speed, keeping u2 (turning) first, then
+// limits the change from `last` to max_accel*dt per wheel.
+WheelSpeeds saturate_wheels(const WheelControls& u, const WheelSpeeds& last, const RobotConfig& robot, double dt);
 
 }  // namespace smbc::control
