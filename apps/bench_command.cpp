@@ -1,7 +1,8 @@
-// smbc bench barn: the BARN challenge's task on its 50 test worlds (sim/barn.hpp), every world a
-// simulator run on all cores (sim/batch.hpp), scored as the challenge scores it. Everything the
-// command reads (the maps, the path lengths, the options) is checked before the first run; the two
-// outputs are committed together, also when SIGINT or SIGTERM cut the batch short.
+// smbc bench barn: the BARN challenge's task on its 50 test worlds (sim/barn.hpp); smbc bench suite:
+// seeded suites of our own (sim/suites.hpp). Every world a simulator run on all cores
+// (sim/batch.hpp), scored as the challenge scores it. Everything the command reads (maps, path
+// lengths, --config, the options) is checked before the first run; the outputs are committed
+// together, also when SIGINT or SIGTERM cut the batch short.
 #include "bench_command.hpp"
 
 #include <algorithm>
@@ -266,7 +267,7 @@ void run_and_write(const std::string& label, const std::vector<sim::Scenario>& s
   }
   const int signal = InterruptGuard::signal();
   nlohmann::json summary = std::move(meta);
-  summary["controller"] = o.controller;
+  summary["controller"] = control::to_string(scenarios.front().controller.kind);  // --config's type wins
   summary["worlds_planned"] = planned.size();
   summary["worlds_run"] = rows.size();
   summary["interrupted"] = signal != 0;
