@@ -18,7 +18,7 @@ using Rng = std::mt19937_64;
 double uniform(Rng& rng, double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); }
 int uniform_int(Rng& rng, int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(rng); }
 
-// The paper's robot and sensor, the scenario defaults, and one robot from start to goal.
+// A scenario with the defaults (the paper's robot, sensor and controller), no robot yet.
 Scenario base(const std::string& name, const Arena& arena, double duration) {
   Scenario s;
   s.name = name;
