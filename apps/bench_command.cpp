@@ -346,15 +346,18 @@ void run_barn(const BarnOptions& o) {
 
 // Seeded suites of our own (sim/suites.hpp): the paper's robot, the controller and --config's maps.
 void run_suite(const SuiteOptions& o) {
+  // The generators use the defaults: --config is read once over them, before any episode is drawn.
+  control::ControllerParams controller;
+  controller.kind = *control::parse_controller_kind(o.controller);
+  control::RobotConfig robot;
+  if (!o.config.empty()) sim::read_tuning_file(o.config, controller, robot);
   const sim::Suite suite = *sim::kSuiteNames.parse(o.suite);
   auto episodes = sim::make_suite(suite, o.count, static_cast<std::uint64_t>(o.seed));
   std::vector<sim::Scenario> scenarios;
   std::vector<Row> planned;
   for (sim::SuiteEpisode& e : episodes) {
     sim::Scenario& sc = e.scenario;
-    sc.controller.kind = *control::parse_controller_kind(o.controller);
-    control::RobotConfig robot = sc.robots.front().config;
-    if (!o.config.empty()) sim::read_tuning_file(o.config, sc.controller, robot);
+    sc.controller = controller;
     for (sim::RobotSpec& r : sc.robots) r.config = robot;
     sc.source = o.suite + " suite";
     sim::validate_scenario(sc);
