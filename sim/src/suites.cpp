@@ -52,11 +52,8 @@ Scenario random_field(Rng& rng, const std::string& name) {
   const int n = uniform_int(rng, 15, 30);
   while (static_cast<int>(s.world.obstacles.size()) < n) {
     const Shape shape = random_shape(rng, Vec2(uniform(rng, 1.2, 4.8), uniform(rng, 0.3, 5.7)));
-    World one;
-    one.arena.walls = false;
-    one.obstacles = {shape};
     // Starts and goals keep 0.3 m beyond the body.
-    if (clearance(one, 0.0, start) > 0.4 && clearance(one, 0.0, goal) > 0.4) s.world.obstacles.push_back(shape);
+    if (signed_distance(shape, start) > 0.4 && signed_distance(shape, goal) > 0.4) s.world.obstacles.push_back(shape);
   }
   return s;
 }
