@@ -23,8 +23,11 @@
 namespace smbc::control {
 
 struct ObstacleAvoidanceParams {
-  double d_r = 2.0;                 // 1/s, D_r^OA of eq. 15
-  double d_phi = 2.0;               // 1/s, D_phi^OA of eq. 15
+  // Eq. 15's step telescopes to u_k = sigma_k/dt + D*sum_j sigma_j over the whole encounter, so a
+  // large D steers by where the obstacles were. 0.5 against 2 (measured 2026-12-22, README): paper
+  // sweeps 69/69 clean, 133/138 noisy (67, 123); suites' collisions 0-0.10 (0-0.33).
+  double d_r = 0.5;                 // 1/s, D_r^OA of eq. 15
+  double d_phi = 0.5;               // 1/s, D_phi^OA of eq. 15
   WeightShape weight = WeightShape::Cosine;  // shape of A between pi/2 and pi (eq. 22)
   double side_hysteresis = 0.26;    // |sin theta| below which the chosen side is kept (about 15 deg)
   bool distance_addition = true;    // false: the paper as printed (errata corrected)
