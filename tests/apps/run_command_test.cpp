@@ -105,12 +105,10 @@ TEST_F(RunOnSample, TheLastCommandOnEverySinkIsZero) {
 // The commands against the controller's on the true poses: the same controller stepped at the
 // frames' times on the ground truth's poses with exact ranges on the sample's world. The sliding-
 // mode motion controller switches its wheel speeds between their limits (chattering) on pose
-// differences as small as the pipeline's (0.4 mm, 0.3 degrees), so single ticks' wheel speeds do
+// differences as small as the pipeline's (0.6 mm, 0.35 degrees), so single ticks' wheel speeds do
 // not compare; what does: the behaviours' output (phi_ref, v_ref, smooth in the pose and the
 // ranges) and the wheel speeds averaged over 10 frames (the equivalent control of sliding-mode
-// theory, what moves the robot). phi_ref's p95 is looser: for about 2 s by the first door OA's
-// ask lies near +-pi/2, where eq. 16's angle modulo pi flips its sign on sub-millimetre pose
-// differences, and the sliding-mode sums remember the flip (p95 0.39 rad, median 0.02).
+// theory, what moves the robot).
 TEST_F(RunOnSample, CommandsFollowTheControllerOnTheTruePoses) {
   ASSERT_EQ(result_->exit_code, 0) << result_->err;
   const sim::Scenario sc = sim::load_scenario(kSample / "scenario.yaml");
@@ -164,7 +162,7 @@ TEST_F(RunOnSample, CommandsFollowTheControllerOnTheTruePoses) {
     EXPECT_LE(p50, p50_max) << what;
     EXPECT_LE(p95, p95_max) << what;
   };
-  stats("phi_ref (rad)", phi_errors, 0.02, 0.45);
+  stats("phi_ref (rad)", phi_errors, 0.02, 0.25);
   stats("v_ref (m/s)", v_errors, 0.005, 0.02);
   stats("wheel speeds over 10 frames (m/s)", wheel_errors, 0.05, 0.1);
 }

@@ -270,7 +270,7 @@ TEST(Pipeline, OnTheSampleFindsTheRobotInEveryFrameWithinAMillimetre) {
   EXPECT_GE(found, 300);
   EXPECT_LT(rmse, 1e-3);
   EXPECT_GT(std::sqrt(sq_floor / observed), 10.0 * rmse);
-  // The sample's tags are 12 px wide, and H.264 moves their corners: 0.39 deg here, against 0.28 deg
+  // The sample's tags are 12 px wide, and H.264 moves their corners: 0.35 deg here, against 0.28 deg
   // on the same scenario's uncompressed frames (smbc sim --camera, README).
   EXPECT_LT(yaw_rmse, 0.45);
 }

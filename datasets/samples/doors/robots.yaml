@@ -8,8 +8,8 @@ controller:
   k_rep: 0.2
   dtg_d_r: 0
   dtg_d_phi: 0
-  oa_d_r: 2
-  oa_d_phi: 2
+  oa_d_r: 0.5
+  oa_d_phi: 0.5
   weight: cosine
   side_hysteresis: 0.26
   d_safe: 0.4
@@ -17,6 +17,9 @@ controller:
   gamma_max_deg: 60
   goal_mask: true
   obstacle_min_scale: 1
+  turn_min_scale: 1
+  turn_full_deg: 90
+  d_far: 0
   motion_d_r: 8
   motion_d_phi: 4
   lookahead: 0.2
