@@ -27,6 +27,18 @@ void non_negative(const char* name, double v) {
 
 // The names are the structs' own fields ("velocity.v_max", "robot.axle_length"); a reader of a file
 // maps them to its keys (sim/src/scenario.cpp).
+ObstacleFilter obstacle_filter(const ControllerParams& params, const RobotConfig& robot, double goal_distance) {
+  ObstacleFilter f;
+  if (params.kind != ControllerKind::Smc) return f;  // both additions are ours: not in the print or the baseline
+  const double margin = robot.body_radius + params.oa.stop_margin;
+  if (params.goal_mask) f.ignore_beyond = goal_distance + margin;
+  if (params.nearest_obstacle) {
+    f.cluster_gap = 2.0 * margin;  // a gap the robot fits through separates two obstacles
+    f.keep_within = params.oa.d_safe;
+  }
+  return f;
+}
+
 void validate(const ControllerParams& p, const RobotConfig& r) {
   positive("robot.axle_length", r.axle_length);
   positive("robot.wheel_radius", r.wheel_radius);
@@ -76,6 +88,7 @@ ControllerParams effective(ControllerParams p) {
     p.velocity.obstacle_min_scale = 1.0;
     p.velocity.turn_min_scale = 1.0;
     p.oa.d_far = 0.0;
+    p.nearest_obstacle = false;
   }
   return p;
 }
@@ -139,11 +152,9 @@ ControlOutput Controller::step(const ControlInput& in) {
 
   const Vec2 to_goal = in.goal - in.pose.position();
   const double goal_distance = to_goal.norm();
-  const double ignore_beyond = params_.goal_mask && params_.kind != ControllerKind::PotentialField
-                                   ? goal_distance + robot_.body_radius + params_.oa.stop_margin
-                                   : std::numeric_limits<double>::infinity();
   const Perception per{in.t, in.dt, in.pose, in.goal, robot_,
-                       obstacle_force(in.ranges, in.pose.yaw, params_.k_rep, ignore_beyond)};
+                       obstacle_force(in.ranges, in.pose.yaw, params_.k_rep,
+                                      obstacle_filter(params_, robot_, goal_distance))};
   out.trace.f_obs = per.obstacles.force.norm();
   if (out.trace.f_obs > 0.0) out.trace.f_obs_dir = std::atan2(per.obstacles.force.y(), per.obstacles.force.x());
   if (goal_distance > 0.0) out.trace.f_atr_dir = std::atan2(to_goal.y(), to_goal.x());

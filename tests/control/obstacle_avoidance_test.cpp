@@ -6,6 +6,7 @@
 #include <random>
 #include <vector>
 
+#include "smbc/control/controller.hpp"
 #include "smbc/core/angle.hpp"
 
 using namespace smbc::control;
@@ -126,6 +127,60 @@ TEST(ObstacleForce, Eq9PointsAwayAndFallsWithDistanceSquared) {
   EXPECT_DOUBLE_EQ(f.min_range, 0.5);
   const std::vector<RangeReading> r2{{0.0, 1.0, true}};
   EXPECT_NEAR(obstacle_force(r2, 0.0, 2.0).force.norm(), 8.0 / 4.0, 1e-12);
+}
+
+// A ring of 16 rays at the given ranges (0 = no hit).
+std::vector<RangeReading> ring(const std::vector<double>& ranges) {
+  std::vector<RangeReading> r;
+  for (std::size_t i = 0; i < ranges.size(); ++i)
+    r.push_back({2.0 * M_PI * static_cast<double>(i) / static_cast<double>(ranges.size()), ranges[i], ranges[i] > 0.0});
+  return r;
+}
+
+// The nearest-obstacle filter (ours): hits next to the nearest one belong to it while their hit
+// points are closer than the gap; another obstacle counts only within keep_within. Eq. 9 on the
+// kept hits alone is what comes out.
+TEST(ObstacleForce, NearestObstacleKeepsItsClusterOnly) {
+  // Rays 15, 0, 1: one post ahead at 0.5 m; rays 7, 8: another behind at 0.6 m (a gap of nothing
+  // between). Ray 15 is the cluster's wrap-around neighbour of ray 0.
+  std::vector<double> d(16, 0.0);
+  d[15] = 0.52, d[0] = 0.5, d[1] = 0.52, d[7] = 0.6, d[8] = 0.6;
+  const auto r = ring(d);
+  ObstacleFilter near;
+  near.cluster_gap = 0.3;
+  const ObstacleForce kept = obstacle_force(r, 0.0, 1.0, near);
+  EXPECT_EQ(kept.hits, 3);
+  EXPECT_DOUBLE_EQ(kept.min_range, 0.5);
+  const std::vector<RangeReading> post{r[15], r[0], r[1]};
+  EXPECT_NEAR((kept.force - obstacle_force(post, 0.0, 1.0).force).norm(), 0.0, 1e-12);
+  // All of them without the filter; the far post too once it is within keep_within.
+  EXPECT_EQ(obstacle_force(r, 0.0, 1.0).hits, 5);
+  near.keep_within = 0.6;
+  EXPECT_EQ(obstacle_force(r, 0.0, 1.0, near).hits, 5);
+  // A wall: neighbouring hit points closer than the gap chain into one obstacle, however long.
+  std::vector<double> wall(16, 0.0);
+  for (int i = 2; i <= 6; ++i) wall[i] = 0.4 / std::sin(2.0 * M_PI * i / 16.0);  // the line y = 0.4
+  near.keep_within = 0.0;
+  near.cluster_gap = 10.0;
+  EXPECT_EQ(obstacle_force(ring(wall), 0.0, 1.0, near).hits, 5);
+  near.cluster_gap = 0.05;  // narrower than the rays' spacing on it: the nearest hit alone
+  EXPECT_EQ(obstacle_force(ring(wall), 0.0, 1.0, near).hits, 1);
+}
+
+// The filter is smc's; paper-literal and the baseline sum every hit, as printed.
+TEST(ObstacleForce, FilterIsSmcOnly) {
+  ControllerParams p;
+  p.nearest_obstacle = true;
+  RobotConfig robot;
+  const ObstacleFilter f = obstacle_filter(p, robot, 2.0);
+  EXPECT_DOUBLE_EQ(f.cluster_gap, 2.0 * (robot.body_radius + p.oa.stop_margin));
+  EXPECT_DOUBLE_EQ(f.keep_within, p.oa.d_safe);
+  EXPECT_DOUBLE_EQ(f.ignore_beyond, 2.0 + robot.body_radius + p.oa.stop_margin);
+  for (ControllerKind k : {ControllerKind::PaperLiteral, ControllerKind::PotentialField}) {
+    p.kind = k;
+    const ObstacleFilter all = obstacle_filter(p, robot, 2.0);
+    EXPECT_TRUE(std::isinf(all.cluster_gap) && std::isinf(all.ignore_beyond) && all.keep_within == 0.0);
+  }
 }
 
 // The nearness fade (issue 10: with 3 m rays OA took the robot from DTG with nothing within 1.5 m):

@@ -288,10 +288,10 @@ TEST(Overlay, TheTraceGivesTheDirectionsOfTheForces) {
   const Vector2d to_goal = s.config[0].goal - r.command_pose.position();
   EXPECT_NEAR(trace.f_atr_dir, std::atan2(to_goal.y(), to_goal.x()), 1e-12);
   // Robot 0, 0.5 m from the wall x = 0 and 0.6 m from y = 0, is pushed away from both (eq. 9);
-  // with the goal mask of the default controller, hits beyond goal + body + margin are left out.
+  // with the default controller's filter (goal mask: hits beyond goal + body + margin are left out).
   const auto& c = p.params().controller;
   const auto force = control::obstacle_force(r.scan, r.command_pose.yaw, c.k_rep,
-                                             to_goal.norm() + s.config[0].config.body_radius + c.oa.stop_margin);
+                                             control::obstacle_filter(c, s.config[0].config, to_goal.norm()));
   ASSERT_GT(force.force.norm(), 0.0);
   EXPECT_NEAR(trace.f_obs, force.force.norm(), 1e-12);
   EXPECT_NEAR(trace.f_obs_dir, std::atan2(force.force.y(), force.force.x()), 1e-12);

@@ -20,6 +20,7 @@ controller:
   turn_min_scale: 1
   turn_full_deg: 90
   d_far: 0
+  nearest_obstacle: false
   motion_d_r: 8
   motion_d_phi: 4
   lookahead: 0.2

@@ -51,11 +51,19 @@ struct ControllerParams {
   // and stop margin are not in the way. Without it, eq. 22 gives A = 1 to a wall behind a goal
   // that the robot drives straight at, and OA turns it away from a goal 0.5 m before a wall.
   bool goal_mask = true;
+  // Not in the paper (off by default and in paper-literal): eq. 9 sums only the nearest obstacle
+  // (hit points less than the body's width plus stop margins apart belong to one) and whatever is
+  // within d_safe. Summed, a door's two posts read as one wall when the robot comes at them at an
+  // angle. Off by default because the pick is discontinuous in the ranges (README).
+  bool nearest_obstacle = false;
   DriveToGoalParams dtg;
   ObstacleAvoidanceParams oa;
   VelocityProfileParams velocity;
   MotionControllerParams motion;
 };
+
+// The hits eq. 9 sums for this controller and robot, the goal `goal_distance` away.
+ObstacleFilter obstacle_filter(const ControllerParams& params, const RobotConfig& robot, double goal_distance);
 
 // Throws core::InputError naming the quantity by its field (e.g. "velocity.v_max: must be a positive
 // number"; the robot's as "robot.axle_length").

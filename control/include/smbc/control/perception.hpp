@@ -18,11 +18,21 @@ struct ObstacleForce {
   int hits = 0;               // rays that saw something
 };
 
-// Eq. 9. Ranges below min_distance count as min_distance so that a touching ray stays finite;
-// hits further than ignore_beyond are left out (see ControllerParams::goal_mask).
+// Which hits eq. 9 sums.
+struct ObstacleFilter {
+  // m; hits further are left out (see ControllerParams::goal_mask).
+  double ignore_beyond = std::numeric_limits<double>::infinity();
+  double min_distance = 1e-3;  // m; shorter ranges count as this, so a touching ray stays finite
+  // m; finite: only the nearest obstacle counts, the rays next to the nearest hit (in the layout's
+  // cyclic order) whose hit points lie closer together than this (ours, not in the print), plus
+  // any hit within keep_within.
+  double cluster_gap = std::numeric_limits<double>::infinity();
+  double keep_within = 0.0;  // m
+};
+
+// Eq. 9: F_obs = -k_rep * sum_i r_hat_i / d_i^2 over the hits the filter keeps.
 ObstacleForce obstacle_force(std::span<const RangeReading> ranges, double heading, double k_rep,
-                             double ignore_beyond = std::numeric_limits<double>::infinity(),
-                             double min_distance = 1e-3);
+                             const ObstacleFilter& filter = {});
 
 // Eq. 10.
 Vec2 attractive_force(const Vec2& position, const Vec2& goal, double k_att);
