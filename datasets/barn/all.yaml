@@ -1,0 +1,2 @@
+# Every layer: nearest.yaml, nearness.yaml and turn-slowdown.yaml.
+controller: {nearest_obstacle: true, d_far: 1.5, turn_min_scale: 0.2}
