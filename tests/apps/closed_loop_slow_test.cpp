@@ -17,10 +17,10 @@ namespace fs = std::filesystem;
 // The controller does not pass the second door in every live run: over the stream's timing jitter
 // (frames 18-45 ms apart) about 1 loop in 5 reaches the second room's lower door at an angle, where
 // the summed repulsion of its two posts reads as one wall, and follows the wall away from it until
-// the 90 s run ends (measured 2026-12-22: 6 of 27 loops, at OA gains 2 and 0.5 alike; never with exact
-// sensing or the in-process camera; issue 10's local-minimum layer). So a second loop is allowed, and
-// the first one's outcome is printed: the live path (stream, detection, commands, watchdog) is what
-// this test checks.
+// the 90 s run ends (measured 2026-12-22: 6 of 26 loops, at OA gains 2 and 0.5 alike; never with exact
+// sensing or the in-process camera; 0 of 8 with the opt-in nearest_obstacle layer). So a second loop
+// is allowed, and a failed first one is printed: the live path (stream, detection, commands,
+// watchdog) is what this test checks.
 TEST(DoorsClosedLoop, RobotPassesBothDoorsOverTheLiveStream) {
   if (SMBC_SANITIZED) GTEST_SKIP() << "real-time closed loop: not run under the sanitizers";
   const fs::path root = SMBC_SOURCE_DIR;
