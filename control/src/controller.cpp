@@ -25,8 +25,6 @@ void non_negative(const char* name, double v) {
 
 }  // namespace
 
-// The names are the structs' own fields ("velocity.v_max", "robot.axle_length"); a reader of a file
-// maps them to its keys (sim/src/scenario.cpp).
 ObstacleFilter obstacle_filter(const ControllerParams& params, const RobotConfig& robot, double goal_distance) {
   ObstacleFilter f;
   if (params.kind != ControllerKind::Smc) return f;  // both additions are ours: not in the print or the baseline
@@ -39,6 +37,8 @@ ObstacleFilter obstacle_filter(const ControllerParams& params, const RobotConfig
   return f;
 }
 
+// The names are the structs' own fields ("velocity.v_max", "robot.axle_length"); a reader of a file
+// maps them to its keys (sim/src/scenario.cpp).
 void validate(const ControllerParams& p, const RobotConfig& r) {
   positive("robot.axle_length", r.axle_length);
   positive("robot.wheel_radius", r.wheel_radius);

@@ -129,7 +129,7 @@ TEST(ObstacleForce, Eq9PointsAwayAndFallsWithDistanceSquared) {
   EXPECT_NEAR(obstacle_force(r2, 0.0, 2.0).force.norm(), 8.0 / 4.0, 1e-12);
 }
 
-// A ring of 16 rays at the given ranges (0 = no hit).
+// A full ring of rays, evenly spaced, at the given ranges (0 = no hit).
 std::vector<RangeReading> ring(const std::vector<double>& ranges) {
   std::vector<RangeReading> r;
   for (std::size_t i = 0; i < ranges.size(); ++i)
