@@ -1,5 +1,6 @@
 #include "smbc/control/controller.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -33,6 +34,7 @@ ObstacleFilter obstacle_filter(const ControllerParams& params, const RobotConfig
   if (params.nearest_obstacle) {
     f.cluster_gap = 2.0 * margin;  // a gap the robot fits through separates two obstacles
     f.keep_within = params.oa.d_safe;
+    f.fade = params.nearest_fade;
   }
   return f;
 }
@@ -73,6 +75,7 @@ void validate(const ControllerParams& p, const RobotConfig& r) {
   positive("velocity.turn_full", p.velocity.turn_full);
   non_negative("oa.d_far", p.oa.d_far);
   require(p.oa.d_far == 0.0 || p.oa.d_far > p.oa.d_safe, "oa.d_far", "must be 0 (off) or beyond d_safe", p.oa.d_far);
+  non_negative("nearest_fade", p.nearest_fade);
   non_negative("motion.d_r", p.motion.d_r);
   non_negative("motion.d_phi", p.motion.d_phi);
   positive("motion.lookahead", p.motion.lookahead);
@@ -106,6 +109,7 @@ Controller::Controller(const ControllerParams& params, const RobotConfig& robot)
   }
   outputs_.resize(layers_.size());
   weights_.resize(layers_.size());
+  ray_scratch_.reserve(2 * kReservedRays);
 }
 
 void Controller::add_layer(std::unique_ptr<Behaviour> layer) {
@@ -152,9 +156,10 @@ ControlOutput Controller::step(const ControlInput& in) {
 
   const Vec2 to_goal = in.goal - in.pose.position();
   const double goal_distance = to_goal.norm();
+  ray_scratch_.resize(std::max(ray_scratch_.size(), 2 * in.ranges.size()));
   const Perception per{in.t, in.dt, in.pose, in.goal, robot_,
                        obstacle_force(in.ranges, in.pose.yaw, params_.k_rep,
-                                      obstacle_filter(params_, robot_, goal_distance))};
+                                      obstacle_filter(params_, robot_, goal_distance), ray_scratch_)};
   out.trace.f_obs = per.obstacles.force.norm();
   if (out.trace.f_obs > 0.0) out.trace.f_obs_dir = std::atan2(per.obstacles.force.y(), per.obstacles.force.x());
   if (goal_distance > 0.0) out.trace.f_atr_dir = std::atan2(to_goal.y(), to_goal.x());

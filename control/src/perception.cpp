@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <vector>
 
 namespace smbc::control {
 
@@ -17,40 +18,60 @@ Vec2 endpoint(const RangeReading& r) { return r.range * Vec2(std::cos(r.bearing)
 }  // namespace
 
 ObstacleForce obstacle_force(std::span<const RangeReading> ranges, double heading, double k_rep,
-                             const ObstacleFilter& filter) {
-  const double ignore_beyond = filter.ignore_beyond;
+                             const ObstacleFilter& filter, std::span<double> scratch) {
   ObstacleForce out;
   out.min_range = std::numeric_limits<double>::infinity();
   const std::size_t n = ranges.size();
-  // The nearest hit's cluster, as the cyclic run of rays [nearest - left, nearest + right] (in the
-  // layout's order): neighbours whose hit points are closer than the gap; a ray that sees nothing
-  // ends it. Kept as counts, so that a controller step does not allocate.
-  std::size_t nearest = n, left = 0, right = 0;
-  if (std::isfinite(filter.cluster_gap)) {
-    for (std::size_t i = 0; i < n; ++i)
-      if (counts(ranges[i], ignore_beyond) && (nearest == n || ranges[i].range < ranges[nearest].range)) nearest = i;
-    if (nearest == n) return out;
-    auto joins = [&](std::size_t from, std::size_t to) {
-      return counts(ranges[to], ignore_beyond) &&
-             (endpoint(ranges[to]) - endpoint(ranges[from])).norm() <= filter.cluster_gap;
-    };
-    while (left + right + 1 < n && joins((nearest + right) % n, (nearest + right + 1) % n)) ++right;
-    while (left + right + 1 < n && joins((nearest + n - left) % n, (nearest + 2 * n - left - 1) % n)) ++left;
-  }
-  auto in_cluster = [&](std::size_t i) {
-    if (nearest == n) return true;  // no filter
-    const std::size_t off = (i + n - nearest) % n;
-    return off <= right || off >= n - left;
-  };
-  for (std::size_t i = 0; i < n; ++i) {
-    const RangeReading& r = ranges[i];
-    if (!counts(r, ignore_beyond) || (!in_cluster(i) && r.range > filter.keep_within)) continue;
+  auto kept = [&](std::size_t i) { return counts(ranges[i], filter.ignore_beyond); };
+  auto add = [&](const RangeReading& r, double weight) {
+    if (weight <= 0.0) return;
     const double d = std::max(r.range, filter.min_distance);
     const double a = heading + r.bearing;
-    out.force -= k_rep / (d * d) * Vec2(std::cos(a), std::sin(a));
+    out.force -= weight * k_rep / (d * d) * Vec2(std::cos(a), std::sin(a));
     out.min_range = std::min(out.min_range, r.range);
     ++out.hits;
+  };
+  if (!std::isfinite(filter.cluster_gap)) {
+    for (std::size_t i = 0; i < n; ++i)
+      if (kept(i)) add(ranges[i], 1.0);
+    return out;
   }
+  double nearest = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < n; ++i)
+    if (kept(i)) nearest = std::min(nearest, ranges[i].range);
+  if (!std::isfinite(nearest)) return out;
+  std::vector<double> own;
+  if (scratch.size() < 2 * n) {
+    own.resize(2 * n);
+    scratch = own;
+  }
+  auto falloff = [&](double beyond) {  // 1 up to 0, then down to 0 over the fade (a step without one)
+    if (filter.fade <= 0.0) return beyond <= 0.0 ? 1.0 : 0.0;
+    return 1.0 - std::clamp(beyond / filter.fade, 0.0, 1.0);
+  };
+  // Each hit's weight, seeded by its range against the nearest's, then carried along the layout's
+  // cyclic order through links (ray i - 1 to ray i): 1 while the two hit points lie closer than the
+  // gap, fading beyond it, 0 where either ray sees nothing. A weight is the best product of links on
+  // a path from a seed, so a run of linked hits (one obstacle) weighs what its nearest hit does;
+  // one sweep each way of two turns finds every path. Both steps are continuous in the ranges.
+  const std::span<double> weight = scratch.first(n), link = scratch.subspan(n, n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t prev = (i + n - 1) % n;
+    weight[i] = kept(i) ? falloff(ranges[i].range - nearest) : 0.0;
+    link[i] = kept(prev) && kept(i)
+                  ? falloff((endpoint(ranges[i]) - endpoint(ranges[prev])).norm() - filter.cluster_gap)
+                  : 0.0;
+  }
+  for (std::size_t k = 0; k < 2 * n; ++k) {
+    const std::size_t i = k % n, prev = (i + n - 1) % n;
+    weight[i] = std::max(weight[i], weight[prev] * link[i]);
+  }
+  for (std::size_t k = 2 * n; k-- > 0;) {
+    const std::size_t i = k % n, prev = (i + n - 1) % n;
+    weight[prev] = std::max(weight[prev], weight[i] * link[i]);
+  }
+  for (std::size_t i = 0; i < n; ++i)
+    if (kept(i)) add(ranges[i], std::max(weight[i], falloff(ranges[i].range - filter.keep_within)));
   return out;
 }
 

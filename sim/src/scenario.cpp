@@ -216,6 +216,7 @@ control::ControllerParams read_controller_params(core::MapReader& r, control::Co
   p.velocity.turn_full = core::deg_to_rad(r.positive("turn_full_deg", core::rad_to_deg(p.velocity.turn_full)));
   p.oa.d_far = r.non_negative("d_far", p.oa.d_far);
   p.nearest_obstacle = r.boolean("nearest_obstacle", p.nearest_obstacle);
+  p.nearest_fade = r.non_negative("nearest_fade", p.nearest_fade);
   p.motion.d_r = r.non_negative("motion_d_r", p.motion.d_r);
   p.motion.d_phi = r.non_negative("motion_d_phi", p.motion.d_phi);
   p.motion.lookahead = r.positive("lookahead", p.motion.lookahead);
@@ -271,6 +272,7 @@ std::string robots_yaml(const Scenario& sc, const YAML::Node& vision) {
   deg(out, "turn_full_deg", c.velocity.turn_full);
   num(out, "d_far", c.oa.d_far);
   out << YAML::Key << "nearest_obstacle" << YAML::Value << c.nearest_obstacle;
+  num(out, "nearest_fade", c.nearest_fade);
   num(out, "motion_d_r", c.motion.d_r);
   num(out, "motion_d_phi", c.motion.d_phi);
   num(out, "lookahead", c.motion.lookahead);

@@ -5,6 +5,7 @@
 #include "smbc/core/input_error.hpp"
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <cstdlib>
@@ -248,9 +249,15 @@ TEST(Controller, TraceOfALostPoseListsTheLayersWithZeros) {
 static_assert(std::is_trivially_copyable_v<ControlOutput>);
 
 TEST(Controller, StepDoesNotAllocate) {
-  for (ControllerKind kind : {ControllerKind::Smc, ControllerKind::PaperLiteral, ControllerKind::PotentialField}) {
+  // The last case: smc with the nearest-obstacle layer, which needs per-ray scratch.
+  const std::array kinds{ControllerKind::Smc, ControllerKind::PaperLiteral, ControllerKind::PotentialField,
+                         ControllerKind::Smc};
+  for (std::size_t run = 0; run < kinds.size(); ++run) {
+    const ControllerKind kind = kinds[run];
     ControllerParams p;
     p.kind = kind;
+    p.nearest_obstacle = run == 3;
+    p.nearest_fade = 0.1;
     Controller c(p, {});
     std::vector<RangeReading> rays(16);
     for (int i = 0; i < 16; ++i) rays[i] = {i * M_PI / 8, 0.2 + 0.03 * i, i % 3 != 0};
@@ -265,7 +272,7 @@ TEST(Controller, StepDoesNotAllocate) {
       in.goal = k % 100 == 99 ? in.pose.position() : Vec2{5.0, 1.0};  // and an arrival
       kept.push_back(c.step(in));
     }
-    EXPECT_EQ(g_allocations.load() - before, 0) << to_string(kind);
+    EXPECT_EQ(g_allocations.load() - before, 0) << to_string(kind) << (p.nearest_obstacle ? " + nearest" : "");
     EXPECT_EQ(kept.back().trace.layers().size(), kind == ControllerKind::PotentialField ? 1u : 2u);
   }
 }

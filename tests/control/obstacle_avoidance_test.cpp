@@ -167,14 +167,61 @@ TEST(ObstacleForce, NearestObstacleKeepsItsClusterOnly) {
   EXPECT_EQ(obstacle_force(ring(wall), 0.0, 1.0, near).hits, 1);
 }
 
+// With a fade, the pick is continuous: as two posts swap which is nearer, F_obs moves by as little
+// as the ranges do (the hard pick jumps from one post to the other); a post beyond the fade, and
+// beyond keep_within + fade, is still left out.
+TEST(ObstacleForce, FadedPickIsContinuousWhereTheNearestObstacleChanges) {
+  auto posts = [](double right) {
+    std::vector<double> d(16, 0.0);
+    d[0] = 0.5, d[4] = right;  // ahead and to the left, rays 90 degrees apart: two obstacles
+    return ring(d);
+  };
+  ObstacleFilter f;
+  f.cluster_gap = 0.3;
+  const double eps = 1e-6;
+  auto jump = [&](const ObstacleFilter& filter) {
+    return (obstacle_force(posts(0.5 + eps), 0.0, 1.0, filter).force -
+            obstacle_force(posts(0.5 - eps), 0.0, 1.0, filter).force).norm();
+  };
+  EXPECT_GT(jump(f), 1.0);  // hard: one post, then the other (|F| = 1/0.25 = 4)
+  f.fade = 0.1;
+  EXPECT_LT(jump(f), 1e-3);
+  EXPECT_EQ(obstacle_force(posts(0.55), 0.0, 1.0, f).hits, 2);
+  EXPECT_EQ(obstacle_force(posts(0.65), 0.0, 1.0, f).hits, 1);
+  // Halfway into the fade, the far post weighs a half.
+  const ObstacleForce half = obstacle_force(posts(0.55), 0.0, 1.0, f);
+  EXPECT_NEAR(half.force.y(), -0.5 / (0.55 * 0.55), 1e-12);
+  f.keep_within = 0.6;
+  EXPECT_NEAR(obstacle_force(posts(0.65), 0.0, 1.0, f).force.y(), -0.5 / (0.65 * 0.65), 1e-12);
+  // Neighbouring hit points about the gap apart (a wall seen by sparse rays): the further one's
+  // link to the nearest fades instead of breaking.
+  auto pair = [](double second) {
+    std::vector<double> d(16, 0.0);
+    d[0] = 0.5, d[1] = second;
+    return ring(d);
+  };
+  const auto r = pair(0.7);
+  ObstacleFilter g;
+  g.cluster_gap = (0.7 * Vec2(std::cos(r[1].bearing), std::sin(r[1].bearing)) - Vec2(0.5, 0.0)).norm();
+  auto link_jump = [&](const ObstacleFilter& filter) {
+    return (obstacle_force(pair(0.7 + eps), 0.0, 1.0, filter).force -
+            obstacle_force(pair(0.7 - eps), 0.0, 1.0, filter).force).norm();
+  };
+  EXPECT_GT(link_jump(g), 1.0);  // hard: ray 1 (|F| = 1/0.49) is in, then out
+  g.fade = 0.1;
+  EXPECT_LT(link_jump(g), 1e-3);
+}
+
 // The filter is smc's; paper-literal and the baseline sum every hit, as printed.
 TEST(ObstacleForce, FilterIsSmcOnly) {
   ControllerParams p;
   p.nearest_obstacle = true;
+  p.nearest_fade = 0.2;
   RobotConfig robot;
   const ObstacleFilter f = obstacle_filter(p, robot, 2.0);
   EXPECT_DOUBLE_EQ(f.cluster_gap, 2.0 * (robot.body_radius + p.oa.stop_margin));
   EXPECT_DOUBLE_EQ(f.keep_within, p.oa.d_safe);
+  EXPECT_DOUBLE_EQ(f.fade, p.nearest_fade);
   EXPECT_DOUBLE_EQ(f.ignore_beyond, 2.0 + robot.body_radius + p.oa.stop_margin);
   for (ControllerKind k : {ControllerKind::PaperLiteral, ControllerKind::PotentialField}) {
     p.kind = k;

@@ -695,6 +695,8 @@ TEST(RobotsYaml, EveryFieldReadsBackWithAwkwardNames) {
     c.k_rep = u(0.01, 5);
     c.goal_tolerance = u(0.01, 0.2);
     c.goal_mask = trial % 2 == 0;
+    c.nearest_obstacle = trial % 3 == 1;
+    c.nearest_fade = u(0, 0.5);
     c.dtg.k_att = u(0.1, 3);
     c.dtg.d_r = u(0, 5);
     c.dtg.d_phi = u(0, 5);
@@ -751,6 +753,8 @@ TEST(RobotsYaml, EveryFieldReadsBackWithAwkwardNames) {
     EXPECT_EQ(b.k_rep, c.k_rep);
     EXPECT_EQ(b.goal_tolerance, c.goal_tolerance);
     EXPECT_EQ(b.goal_mask, c.goal_mask);
+    EXPECT_EQ(b.nearest_obstacle, c.nearest_obstacle);
+    EXPECT_EQ(b.nearest_fade, c.nearest_fade);
     EXPECT_EQ(b.dtg.k_att, c.dtg.k_att);
     EXPECT_EQ(b.dtg.d_r, c.dtg.d_r);
     EXPECT_EQ(b.dtg.d_phi, c.dtg.d_phi);

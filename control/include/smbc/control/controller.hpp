@@ -56,6 +56,8 @@ struct ControllerParams {
   // within d_safe. Summed, a door's two posts read as one wall when the robot comes at them at an
   // angle. Off by default because the pick is discontinuous in the ranges (README).
   bool nearest_obstacle = false;
+  // m; with nearest_obstacle, the width over which its cuts fade (ObstacleFilter::fade); 0: hard.
+  double nearest_fade = 0.0;
   DriveToGoalParams dtg;
   ObstacleAvoidanceParams oa;
   VelocityProfileParams velocity;
@@ -146,6 +148,10 @@ class Controller {
   std::vector<std::unique_ptr<Behaviour>> layers_;  // priority order
   std::vector<BehaviourOutput> outputs_;            // per layer, reused every tick
   std::vector<double> weights_;                     // per layer, reused every tick
+  // eq. 9's per-ray scratch (obstacle_force), reserved for kReservedRays so that a step allocates
+  // nothing up to that many rays
+  static constexpr std::size_t kReservedRays = 1024;
+  std::vector<double> ray_scratch_;
   std::size_t oa_layer_ = kNoLayer;                 // index of the "oa" layer, for the legacy columns
   std::size_t dtg_layer_ = kNoLayer;                // index of the "dtg" layer
   MotionController motion_;

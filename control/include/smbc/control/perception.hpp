@@ -15,7 +15,7 @@ namespace smbc::control {
 struct ObstacleForce {
   Vec2 force = Vec2::Zero();  // N (arbitrary force units), world frame
   double min_range = 0.0;     // m, shortest range that hit; +inf when nothing hit
-  int hits = 0;               // rays that saw something
+  int hits = 0;               // hits summed (weight above 0)
 };
 
 // Which hits eq. 9 sums.
@@ -28,11 +28,19 @@ struct ObstacleFilter {
   // any hit within keep_within.
   double cluster_gap = std::numeric_limits<double>::infinity();
   double keep_within = 0.0;  // m
+  // m; 0: the cuts above are hard. Positive: each is a linear fade over this width instead: another
+  // obstacle's hits weigh 1 - x/fade (clamped to [0, 1]), x being how much further its nearest hit
+  // is than the nearest obstacle's; hit points a little more than cluster_gap apart still link, as
+  // weakly; a hit within keep_within + fade weighs at least 1 - (d - keep_within)/fade. So F_obs is
+  // continuous in the ranges, where the nearest obstacle changes (a door's two posts) and where
+  // the rays' spacing on a wall is about the gap.
+  double fade = 0.0;
 };
 
-// Eq. 9: F_obs = -k_rep * sum_i r_hat_i / d_i^2 over the hits the filter keeps.
+// Eq. 9: F_obs = -k_rep * sum_i w_i r_hat_i / d_i^2, w_i the filter's weight of hit i (1 without one).
+// With a finite cluster_gap it needs 2 * ranges.size() doubles of scratch; given less, it allocates.
 ObstacleForce obstacle_force(std::span<const RangeReading> ranges, double heading, double k_rep,
-                             const ObstacleFilter& filter = {});
+                             const ObstacleFilter& filter = {}, std::span<double> scratch = {});
 
 // Eq. 10.
 Vec2 attractive_force(const Vec2& position, const Vec2& goal, double k_att);
