@@ -9,6 +9,7 @@
 
 #include "smbc/core/angle.hpp"
 #include "smbc/control/arbitration.hpp"
+#include "smbc/control/plant.hpp"
 #include "smbc/control/potential_field.hpp"
 #include "smbc/core/input_error.hpp"
 
@@ -76,6 +77,10 @@ void validate(const ControllerParams& p, const RobotConfig& r) {
   non_negative("oa.d_far", p.oa.d_far);
   require(p.oa.d_far == 0.0 || p.oa.d_far > p.oa.d_safe, "oa.d_far", "must be 0 (off) or beyond d_safe", p.oa.d_far);
   non_negative("nearest_fade", p.nearest_fade);
+  non_negative("governor.margin", p.governor.margin);
+  non_negative("governor.latency", p.governor.latency);
+  require(p.governor.brake_share > 0.0 && p.governor.brake_share <= 1.0, "governor.brake_share", "must be in (0, 1]",
+          p.governor.brake_share);
   non_negative("motion.d_r", p.motion.d_r);
   non_negative("motion.d_phi", p.motion.d_phi);
   positive("motion.lookahead", p.motion.lookahead);
@@ -92,6 +97,7 @@ ControllerParams effective(ControllerParams p) {
     p.velocity.turn_min_scale = 1.0;
     p.oa.d_far = 0.0;
     p.nearest_obstacle = false;
+    p.governor.enabled = false;
   }
   return p;
 }
@@ -145,6 +151,13 @@ void Controller::reset() {
 }
 
 ControlOutput Controller::step(const ControlInput& in) {
+  const WheelSpeeds applied = in.applied.value_or(wheels_);
+  ControlOutput out = compute(in, applied);
+  wheels_ = limit_wheels(out.wheels, applied, robot_, in.dt);
+  return out;
+}
+
+ControlOutput Controller::compute(const ControlInput& in, const WheelSpeeds& applied) {
   ControlOutput out;
   if (!in.pose_valid) {
     // Never guess: a lost robot stops, and starts afresh when it is seen again.
@@ -186,7 +199,8 @@ ControlOutput Controller::step(const ControlInput& in) {
   }
   v_ref *= turn_scale(params_.velocity, core::wrap_angle(out.trace.phi_ref - in.pose.yaw));
   out.trace.v_ref = v_ref;
-  out.wheels = motion_.step(in.pose, v_ref, out.trace.phi_ref, in.dt, in.applied);
+  out.wheels = govern_speed(motion_.step(in.pose, v_ref, out.trace.phi_ref, in.dt, in.applied), applied, in.ranges,
+                            robot_, params_.governor, in.dt);
   return out;
 }
 

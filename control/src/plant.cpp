@@ -10,6 +10,7 @@
 //      replace the quotients, whose cancellation (s1': error ~ eps/d) would cost digits.
 #include "smbc/control/plant.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "smbc/core/angle.hpp"
@@ -44,6 +45,12 @@ BodyVelocity body_velocity(const WheelSpeeds& w, double axle_length) {
 WheelControls controls_from_wheels(const WheelSpeeds& w) { return {w.right + w.left, w.right - w.left}; }
 
 WheelSpeeds wheels_from_controls(const WheelControls& u) { return {(u.u1 + u.u2) / 2.0, (u.u1 - u.u2) / 2.0}; }
+
+WheelSpeeds limit_wheels(const WheelSpeeds& command, const WheelSpeeds& now, const RobotConfig& robot, double dt) {
+  const double dv = robot.max_wheel_accel * dt, vmax = robot.max_wheel_speed;
+  auto limit = [&](double cmd, double was) { return std::clamp(std::clamp(cmd, was - dv, was + dv), -vmax, vmax); };
+  return {limit(command.right, now.right), limit(command.left, now.left)};
+}
 
 Pose2 integrate_pose(const Pose2& q, const BodyVelocity& vel, double dt) {
   const double dyaw = vel.omega * dt;

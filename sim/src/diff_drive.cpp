@@ -1,16 +1,11 @@
 #include "smbc/sim/diff_drive.hpp"
 
-#include <algorithm>
-
 #include "smbc/core/angle.hpp"
 
 namespace smbc::sim {
 
 control::WheelSpeeds DiffDrive::step(const control::WheelSpeeds& command, double dt, std::mt19937_64& rng) {
-  const double dv = robot_.max_wheel_accel * dt;
-  const double vmax = robot_.max_wheel_speed;
-  auto limit = [&](double cmd, double now) { return std::clamp(std::clamp(cmd, now - dv, now + dv), -vmax, vmax); };
-  wheels_ = {limit(command.right, wheels_.right), limit(command.left, wheels_.left)};
+  wheels_ = control::limit_wheels(command, wheels_, robot_, dt);
   control::WheelSpeeds actual = wheels_;
   if (noise_.wheel_speed_std > 0.0) {
     std::normal_distribution<double> n(1.0, noise_.wheel_speed_std);

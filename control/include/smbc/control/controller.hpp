@@ -19,6 +19,7 @@
 #include "smbc/control/drive_to_goal.hpp"
 #include "smbc/control/motion_controller.hpp"
 #include "smbc/control/obstacle_avoidance.hpp"
+#include "smbc/control/speed_governor.hpp"
 #include "smbc/control/velocity_profile.hpp"
 #include "smbc/core/names.hpp"
 
@@ -61,6 +62,9 @@ struct ControllerParams {
   DriveToGoalParams dtg;
   ObstacleAvoidanceParams oa;
   VelocityProfileParams velocity;
+  // Not in the paper (off by default and in paper-literal): the wheel command's forward speed capped
+  // by the free distance along its arc (speed_governor.hpp).
+  SpeedGovernorParams governor;
   MotionControllerParams motion;
 };
 
@@ -137,6 +141,8 @@ class Controller {
  private:
   static constexpr std::size_t kNoLayer = kMaxLayers;
 
+  // One step, given the wheel speeds the robot ran at since the last one (measured, or wheels_).
+  ControlOutput compute(const ControlInput& in, const WheelSpeeds& applied);
   // Appends a layer below those already stacked (lower priority). The constructor's only way in.
   void add_layer(std::unique_ptr<Behaviour> layer);
   // Fills trace.layer_entries from this tick's outputs_ and weights_ (ran) or with zeros, and the
@@ -152,6 +158,10 @@ class Controller {
   // nothing up to that many rays
   static constexpr std::size_t kReservedRays = 1024;
   std::vector<double> ray_scratch_;
+  // the wheel speeds the robot runs at over the coming period, when nothing measures them: the last
+  // command through the wheels' acceleration limit (limit_wheels). For the speed governor, which
+  // must know how fast the robot still goes; the motion controller keeps its own (smc.hpp).
+  WheelSpeeds wheels_;
   std::size_t oa_layer_ = kNoLayer;                 // index of the "oa" layer, for the legacy columns
   std::size_t dtg_layer_ = kNoLayer;                // index of the "dtg" layer
   MotionController motion_;

@@ -31,6 +31,10 @@ WheelControls controls_from_wheels(const WheelSpeeds& w);
 // the definitions of eq. 5 is v_R = (u1 + u2)/2, v_L = (u1 - u2)/2.
 WheelSpeeds wheels_from_controls(const WheelControls& u);
 
+// The wheel speeds a robot reaches from `now` over dt when commanded `command`: each wheel moves
+// toward its command by at most max_wheel_accel * dt, and stays within max_wheel_speed.
+WheelSpeeds limit_wheels(const WheelSpeeds& command, const WheelSpeeds& now, const RobotConfig& robot, double dt);
+
 // Integrates eq. 1 over dt with (v, omega) constant: an arc, exact, no drift for straight runs.
 Pose2 integrate_pose(const Pose2& q, const BodyVelocity& vel, double dt);
 

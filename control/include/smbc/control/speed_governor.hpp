@@ -1,0 +1,45 @@
+// Not in the paper: a speed governor on the wheel command, from the body's free distance along
+// the arc that the command drives.
+//   The robot, a disc of the body radius plus a margin, follows the command's arc (curvature
+//   omega / v). The free distance s is the arc length before the disc first touches a hit point of
+//   the scan. The forward speed is capped so that the robot can still stop within s after one more
+//   reaction time t (the control period plus latency), braking at a share of the wheels'
+//   acceleration limit a: v t + v^2 / (2 a) <= s. The turn rate is kept (a disc that turns in place
+//   touches nothing new), and the wheels spend the rest of their acceleration on it. While the
+//   wheels change over, the robot still runs on the arc it was applying: s is the shorter of the two.
+// A cap, not a behaviour: it acts only when the arc is blocked, and the paper's stack above it is
+// unchanged. The sensed hit points are all it knows, so an edge between two rays is met by the margin.
+#pragma once
+
+#include <optional>
+#include <span>
+
+#include "smbc/control/types.hpp"
+
+namespace smbc::control {
+
+struct SpeedGovernorParams {
+  bool enabled = false;
+  double margin = 0.03;    // m, added to the body radius (edges between rays, tracking error)
+  double latency = 0.0;    // s, added to the control period as the reaction time
+  // of the wheels' acceleration limit that the stop may use; a turn the command keeps needs the rest
+  double brake_share = 0.5;
+};
+
+// Arc length the centre of a disc of radius rho travels, starting at the origin heading +x on a
+// path of curvature kappa (1/m, positive to the left), before the disc touches p; +inf if it never
+// does (on a line, or within the first turn of a circle). A p inside the disc already: 0 if it lies
+// ahead (x > 0), else +inf (the disc moves away from it).
+double arc_free_distance(const Vec2& p, double kappa, double rho);
+
+// The largest speed v >= 0 with v t + v^2 / (2 a) <= s.
+double stopping_speed(double s, double reaction_time, double decel);
+
+// The command with its forward speed lowered, its turn rate kept, until v t + v^2 / (2 a) <= s holds
+// on the arc it then drives and on the applied one's, if that drives the same way (backwards, the
+// reversed arcs). Within the robot's wheel limits if the command is.
+WheelSpeeds govern_speed(const WheelSpeeds& command, const std::optional<WheelSpeeds>& applied,
+                         std::span<const RangeReading> ranges, const RobotConfig& robot,
+                         const SpeedGovernorParams& params, double dt);
+
+}  // namespace smbc::control

@@ -1,0 +1,179 @@
+// The speed governor (ours): the free distance along the command's arc, the speed that can still
+// stop within it, and the capped command.
+#include "smbc/control/speed_governor.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+#include <vector>
+
+#include "smbc/control/plant.hpp"
+
+namespace smbc::control {
+namespace {
+
+// The disc's centre after arc length s from the origin heading +x, curvature kappa.
+Vec2 on_arc(double s, double kappa) {
+  if (std::abs(kappa) < 1e-12) return {s, 0.0};
+  return {std::sin(kappa * s) / kappa, (1.0 - std::cos(kappa * s)) / kappa};
+}
+
+// The closed form against walking the arc in 0.1 mm steps, for random points, curvatures and radii.
+TEST(ArcFreeDistance, MatchesWalkingTheArc) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int touched = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    const Vec2 p(0.75 * (u(rng) + 1.2), 1.5 * u(rng));  // mostly ahead, where contacts are
+    const double kappa = trial % 5 == 0 ? 0.0 : 4.0 * u(rng);
+    const double rho = 0.1 + 0.15 * (u(rng) + 1.0);
+    if (p.norm() <= rho) continue;
+    const double limit = kappa == 0.0 ? 5.0 : 2.0 * M_PI / std::abs(kappa);
+    double walked = std::numeric_limits<double>::infinity();
+    for (double s = 0.0; s < limit; s += 1e-4)
+      if ((on_arc(s, kappa) - p).norm() <= rho) {
+        walked = s;
+        break;
+      }
+    const double got = arc_free_distance(p, kappa, rho);
+    if (std::isinf(walked)) {
+      EXPECT_TRUE(std::isinf(got) || got > limit - 1e-3) << trial;
+    } else {
+      ++touched;
+      EXPECT_NEAR(got, walked, 2e-4) << "trial " << trial << " p " << p.transpose() << " kappa " << kappa;
+    }
+  }
+  EXPECT_GT(touched, 30);  // the trials do test contacts
+}
+
+TEST(ArcFreeDistance, InsideTheDiscBlocksOnlyWhatIsAhead) {
+  EXPECT_EQ(arc_free_distance({0.05, 0.0}, 0.0, 0.1), 0.0);
+  EXPECT_TRUE(std::isinf(arc_free_distance({-0.05, 0.0}, 0.0, 0.1)));
+  EXPECT_TRUE(std::isinf(arc_free_distance({-1.0, 0.0}, 0.0, 0.1)));  // behind, on a line
+}
+
+// v t + v^2 / (2 a) = s, and more room never means less speed.
+TEST(StoppingSpeed, StopsWithinTheDistance) {
+  double last = 0.0;
+  for (double s = 0.0; s < 2.0; s += 0.05) {
+    const double v = stopping_speed(s, 0.02, 2.0);
+    EXPECT_NEAR(v * 0.02 + v * v / 4.0, s, 1e-12);
+    EXPECT_GE(v, last);
+    last = v;
+  }
+  EXPECT_TRUE(std::isinf(stopping_speed(std::numeric_limits<double>::infinity(), 0.02, 2.0)));
+}
+
+std::vector<RangeReading> wall_ahead(double distance, int rays = 64) {
+  std::vector<RangeReading> r;
+  for (int i = 0; i < rays; ++i) {
+    const double b = -M_PI + 2.0 * M_PI * i / rays;
+    const bool hit = std::cos(b) > 0.05;
+    r.push_back({b, hit ? distance / std::cos(b) : 0.0, hit});
+  }
+  return r;
+}
+
+// The property that matters: hold the capped command for one period, then brake at the wheels'
+// limit along the same arc: the disc stops short of every hit point. For random scans, commands
+// forwards and backwards; and the command is never raised, and stays within the wheel limits.
+TEST(GovernSpeed, TheRobotCanAlwaysStopBeforeContact) {
+  RobotConfig robot;
+  SpeedGovernorParams g;
+  g.enabled = true;
+  g.margin = 0.0;
+  const double dt = 0.02;
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int capped = 0;
+  for (int trial = 0; trial < 500; ++trial) {
+    std::vector<RangeReading> scan;
+    for (int i = 0; i < 32; ++i) {
+      const bool hit = u(rng) < 0.4;
+      scan.push_back({2.0 * M_PI * i / 32, robot.body_radius + 0.01 + 0.15 * u(rng), hit});
+    }
+    const WheelSpeeds cmd{robot.max_wheel_speed * (2.0 * u(rng) - 1.0), robot.max_wheel_speed * (2.0 * u(rng) - 1.0)};
+    const WheelSpeeds out = govern_speed(cmd, std::nullopt, scan, robot, g, dt);
+    const double v0 = 0.5 * (cmd.right + cmd.left), v = 0.5 * (out.right + out.left);
+    EXPECT_NEAR(out.right - out.left, cmd.right - cmd.left, 1e-12);  // the turn is kept
+    EXPECT_LE(std::abs(v), std::abs(v0) + 1e-12);
+    EXPECT_GE(v * v0, 0.0);
+    EXPECT_LE(std::max(std::abs(out.right), std::abs(out.left)), robot.max_wheel_speed + 1e-12);
+    if (std::abs(v) < std::abs(v0) - 1e-9) ++capped;
+    if (v == 0.0) continue;
+    // The path to a stop, along the arc of this command (backwards: mirrored).
+    const double kappa = (out.right - out.left) / robot.axle_length / v;
+    const double travel = std::abs(v) * dt + v * v / (2.0 * g.brake_share * robot.max_wheel_accel);
+    for (const RangeReading& r : scan) {
+      if (!r.hit) continue;
+      Vec2 p = r.range * Vec2(std::cos(r.bearing), std::sin(r.bearing));
+      if (v < 0.0) p.x() = -p.x();
+      for (double s = 0.0; s <= travel; s += 1e-3)
+        ASSERT_GT((on_arc(s, kappa) - p).norm(), robot.body_radius - 1e-6) << "trial " << trial << " s " << s;
+    }
+  }
+  EXPECT_GT(capped, 20);  // the trials do test capped commands
+}
+
+// In the loop: a robot whose wheels follow their commands at the acceleration limit (the
+// simulator's plant), driven by random full-speed commands among random points that it senses
+// exactly, never touches one while the governor knows the applied wheel speeds. The margin (5 mm
+// here) covers what the arcs do not: while the wheels change over, the robot runs on neither the
+// applied arc nor the commanded one (with none, 0.3 mm in one of these episodes).
+TEST(GovernSpeed, InTheLoopTheRobotNeverTouches) {
+  RobotConfig robot;
+  SpeedGovernorParams g;
+  g.enabled = true;
+  g.margin = 0.005;
+  const double dt = 0.02;
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int slowed = 0;
+  for (int episode = 0; episode < 100; ++episode) {
+    std::vector<Vec2> points;
+    for (int i = 0; i < 40; ++i) {
+      const Vec2 p(4.0 * u(rng) - 2.0, 4.0 * u(rng) - 2.0);
+      if (p.norm() > robot.body_radius + 0.05) points.push_back(p);
+    }
+    Pose2 pose;
+    WheelSpeeds wheels, cmd;
+    std::vector<RangeReading> scan(points.size());
+    for (int tick = 0; tick < 300; ++tick) {
+      if (tick % 25 == 0)  // a new whim now and then, at full speed
+        cmd = {robot.max_wheel_speed * (2.0 * u(rng) - 1.0), robot.max_wheel_speed * (2.0 * u(rng) - 1.0)};
+      for (std::size_t i = 0; i < points.size(); ++i) {
+        const Vec2 d = points[i] - pose.position();
+        scan[i] = {std::atan2(d.y(), d.x()) - pose.yaw, d.norm(), true};
+      }
+      const WheelSpeeds out = govern_speed(cmd, wheels, scan, robot, g, dt);
+      if (0.5 * std::abs(out.right + out.left) < 0.5 * std::abs(cmd.right + cmd.left) - 1e-9) ++slowed;
+      wheels = limit_wheels(out, wheels, robot, dt);
+      pose = integrate_pose(pose, body_velocity(wheels, robot.axle_length), dt);
+      for (const Vec2& p : points)
+        ASSERT_GT((p - pose.position()).norm(), robot.body_radius) << "episode " << episode << " tick " << tick;
+    }
+  }
+  EXPECT_GT(slowed, 1000);  // it did have to act
+}
+
+TEST(GovernSpeed, LeavesAFreeOrTurningCommandAlone) {
+  RobotConfig robot;
+  SpeedGovernorParams g;
+  g.enabled = true;
+  const WheelSpeeds fast{0.4, 0.4};
+  const auto far = wall_ahead(3.0), near = wall_ahead(0.15);
+  EXPECT_EQ(govern_speed(fast, std::nullopt, far, robot, g, 0.02).right, 0.4);
+  const WheelSpeeds slow = govern_speed(fast, std::nullopt, near, robot, g, 0.02);
+  EXPECT_LT(slow.right, 0.4);
+  EXPECT_EQ(slow.right, slow.left);
+  // Turning in place moves the disc nowhere; backing away from the wall is free.
+  EXPECT_EQ(govern_speed({0.3, -0.3}, std::nullopt, near, robot, g, 0.02).right, 0.3);
+  EXPECT_EQ(govern_speed({-0.4, -0.4}, std::nullopt, near, robot, g, 0.02).right, -0.4);
+  g.enabled = false;
+  EXPECT_EQ(govern_speed(fast, std::nullopt, near, robot, g, 0.02).right, 0.4);
+}
+
+}  // namespace
+}  // namespace smbc::control
