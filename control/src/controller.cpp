@@ -78,6 +78,7 @@ void validate(const ControllerParams& p, const RobotConfig& r) {
   require(p.oa.d_far == 0.0 || p.oa.d_far > p.oa.d_safe, "oa.d_far", "must be 0 (off) or beyond d_safe", p.oa.d_far);
   non_negative("nearest_fade", p.nearest_fade);
   non_negative("governor.margin", p.governor.margin);
+  non_negative("governor.inner_margin", p.governor.inner_margin);
   non_negative("governor.latency", p.governor.latency);
   require(p.governor.brake_share > 0.0 && p.governor.brake_share <= 1.0, "governor.brake_share", "must be in (0, 1]",
           p.governor.brake_share);
@@ -97,8 +98,8 @@ ControllerParams effective(ControllerParams p) {
     p.velocity.turn_min_scale = 1.0;
     p.oa.d_far = 0.0;
     p.nearest_obstacle = false;
-    p.governor.enabled = false;
   }
+  if (p.kind != ControllerKind::Smc) p.governor.enabled = false;  // ours: not in the print or the baseline
   return p;
 }
 

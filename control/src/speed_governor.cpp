@@ -41,7 +41,10 @@ double stopping_speed(double s, double reaction_time, double decel) {
 namespace {
 
 // The free distance along the arc of wheel speeds w (driving backwards: the mirrored arc).
-double free_distance(const WheelSpeeds& w, std::span<const RangeReading> ranges, double axle, double rho) {
+// A point already within the margin counts against the inner disc: otherwise a robot that has come
+// closer than the margin to a wall beside it may not drive along the wall, only turn.
+double free_distance(const WheelSpeeds& w, std::span<const RangeReading> ranges, double axle, double inner,
+                     double rho) {
   const double v = 0.5 * (w.right + w.left);
   if (v == 0.0) return std::numeric_limits<double>::infinity();  // turning in place
   const double kappa = (w.right - w.left) / axle / v;               // omega / v
@@ -51,7 +54,9 @@ double free_distance(const WheelSpeeds& w, std::span<const RangeReading> ranges,
     // Backwards: the point mirrored (x -> -x) and the robot facing the other way; omega / v, with v
     // negative, is already the curvature in that mirrored frame.
     const Vec2 p = r.range * Vec2(std::cos(r.bearing), std::sin(r.bearing));
-    free = std::min(free, arc_free_distance(v > 0.0 ? p : Vec2(-p.x(), p.y()), kappa, rho));
+    // Within the inner disc already (the body touching, or nearly): it may not come any closer.
+    const double contact = r.range > rho ? rho : r.range > inner ? inner : r.range - 1e-6;
+    free = std::min(free, arc_free_distance(v > 0.0 ? p : Vec2(-p.x(), p.y()), kappa, contact));
   }
   return free;
 }
@@ -63,6 +68,7 @@ WheelSpeeds govern_speed(const WheelSpeeds& command, const std::optional<WheelSp
                          const SpeedGovernorParams& params, double dt) {
   if (!params.enabled) return command;
   const double rho = robot.body_radius + params.margin;
+  const double inner = robot.body_radius + std::min(params.inner_margin, params.margin);
   const double reaction = dt + params.latency, decel = params.brake_share * robot.max_wheel_accel;
   auto stoppable = [&](const WheelSpeeds& w, double free) {
     return std::abs(0.5 * (w.right + w.left)) <= stopping_speed(free, reaction, decel);
@@ -70,14 +76,14 @@ WheelSpeeds govern_speed(const WheelSpeeds& command, const std::optional<WheelSp
   const double v = 0.5 * (command.right + command.left);
   const double v_applied = applied ? 0.5 * (applied->right + applied->left) : 0.0;
   // The robot runs on in the applied arc while its wheels change over, whatever the command.
-  const double applied_free = v_applied != 0.0 ? free_distance(*applied, ranges, robot.axle_length, rho)
+  const double applied_free = v_applied != 0.0 ? free_distance(*applied, ranges, robot.axle_length, inner, rho)
                                                : std::numeric_limits<double>::infinity();
   const double half_turn = 0.5 * (command.right - command.left);  // omega * axle / 2
   auto at = [&](double speed) { return WheelSpeeds{speed + half_turn, speed - half_turn}; };
   auto safe = [&](double speed) {  // lowering the speed tightens the arc, so each speed has its own
     const WheelSpeeds w = at(speed);
     return stoppable(w, std::min(speed * v_applied > 0.0 ? applied_free : std::numeric_limits<double>::infinity(),
-                                 free_distance(w, ranges, robot.axle_length, rho)));
+                                 free_distance(w, ranges, robot.axle_length, inner, rho)));
   };
   const bool applied_safe = v_applied == 0.0 || stoppable(*applied, applied_free);
   if (applied_safe && (v == 0.0 || safe(v))) return command;

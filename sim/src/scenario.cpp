@@ -219,7 +219,9 @@ control::ControllerParams read_controller_params(core::MapReader& r, control::Co
   p.nearest_fade = r.non_negative("nearest_fade", p.nearest_fade);
   p.governor.enabled = r.boolean("speed_governor", p.governor.enabled);
   p.governor.margin = r.non_negative("governor_margin", p.governor.margin);
+  p.governor.inner_margin = r.non_negative("governor_inner_margin", p.governor.inner_margin);
   p.governor.latency = r.non_negative("governor_latency", p.governor.latency);
+  p.governor.brake_share = r.positive("governor_brake_share", p.governor.brake_share);
   p.motion.d_r = r.non_negative("motion_d_r", p.motion.d_r);
   p.motion.d_phi = r.non_negative("motion_d_phi", p.motion.d_phi);
   p.motion.lookahead = r.positive("lookahead", p.motion.lookahead);
@@ -278,7 +280,9 @@ std::string robots_yaml(const Scenario& sc, const YAML::Node& vision) {
   num(out, "nearest_fade", c.nearest_fade);
   out << YAML::Key << "speed_governor" << YAML::Value << c.governor.enabled;
   num(out, "governor_margin", c.governor.margin);
+  num(out, "governor_inner_margin", c.governor.inner_margin);
   num(out, "governor_latency", c.governor.latency);
+  num(out, "governor_brake_share", c.governor.brake_share);
   num(out, "motion_d_r", c.motion.d_r);
   num(out, "motion_d_phi", c.motion.d_phi);
   num(out, "lookahead", c.motion.lookahead);

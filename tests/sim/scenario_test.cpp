@@ -697,7 +697,7 @@ TEST(RobotsYaml, EveryFieldReadsBackWithAwkwardNames) {
     c.goal_mask = trial % 2 == 0;
     c.nearest_obstacle = trial % 3 == 1;
     c.nearest_fade = u(0, 0.5);
-    c.governor = {trial % 2 == 1, u(0, 0.1), u(0, 0.2)};
+    c.governor = {trial % 2 == 1, u(0, 0.1), u(0, 0.01), u(0, 0.2), u(0.1, 1.0)};
     c.dtg.k_att = u(0.1, 3);
     c.dtg.d_r = u(0, 5);
     c.dtg.d_phi = u(0, 5);
@@ -758,7 +758,9 @@ TEST(RobotsYaml, EveryFieldReadsBackWithAwkwardNames) {
     EXPECT_EQ(b.nearest_fade, c.nearest_fade);
     EXPECT_EQ(b.governor.enabled, c.governor.enabled);
     EXPECT_EQ(b.governor.margin, c.governor.margin);
+    EXPECT_EQ(b.governor.inner_margin, c.governor.inner_margin);
     EXPECT_EQ(b.governor.latency, c.governor.latency);
+    EXPECT_EQ(b.governor.brake_share, c.governor.brake_share);
     EXPECT_EQ(b.dtg.k_att, c.dtg.k_att);
     EXPECT_EQ(b.dtg.d_r, c.dtg.d_r);
     EXPECT_EQ(b.dtg.d_phi, c.dtg.d_phi);

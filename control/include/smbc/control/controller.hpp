@@ -62,7 +62,7 @@ struct ControllerParams {
   DriveToGoalParams dtg;
   ObstacleAvoidanceParams oa;
   VelocityProfileParams velocity;
-  // Not in the paper (off by default and in paper-literal): the wheel command's forward speed capped
+  // Not in the paper (smc only, on by default): the wheel command's forward speed capped
   // by the free distance along its arc (speed_governor.hpp).
   SpeedGovernorParams governor;
   MotionControllerParams motion;

@@ -1,7 +1,7 @@
 // Not in the paper: a speed governor on the wheel command, from the body's free distance along
 // the arc that the command drives.
-//   The robot, a disc of the body radius plus a margin, follows the command's arc (curvature
-//   omega / v). The free distance s is the arc length before the disc first touches a hit point of
+//   The robot, a disc of the body radius plus a margin (for a hit already within the margin, plus
+//   the inner margin), follows the command's arc (curvature omega / v). The free distance s is the arc length before the disc first touches a hit point of
 //   the scan. The forward speed is capped so that the robot can still stop within s after one more
 //   reaction time t (the control period plus latency), braking at a share of the wheels'
 //   acceleration limit a: v t + v^2 / (2 a) <= s. The turn rate is kept (a disc that turns in place
@@ -19,8 +19,12 @@
 namespace smbc::control {
 
 struct SpeedGovernorParams {
-  bool enabled = false;
+  bool enabled = true;
   double margin = 0.03;    // m, added to the body radius (edges between rays, tracking error)
+  // m, for a hit already within the margin: so that a robot closer than the margin to a wall beside
+  // it may still drive along the wall; what covers the robot's path while its wheels change over
+  // (tests/control/speed_governor_test.cpp), not the gaps between rays
+  double inner_margin = 0.005;
   double latency = 0.0;    // s, added to the control period as the reaction time
   // of the wheels' acceleration limit that the stop may use; a turn the command keeps needs the rest
   double brake_share = 0.5;
