@@ -76,13 +76,12 @@ std::vector<RangeReading> wall_ahead(double distance, int rays = 64) {
   return r;
 }
 
-// The property that matters: hold the capped command for one period, then brake at the wheels'
-// limit along the same arc: the disc stops short of every hit point. For random scans, commands
+// The bound: hold the capped command for one period, then brake at the brake share of the wheels'
+// limit along the same arc, and the disc stops short of every hit point. For random scans, commands
 // forwards and backwards; and the command is never raised, and stays within the wheel limits.
 TEST(GovernSpeed, TheRobotCanAlwaysStopBeforeContact) {
   RobotConfig robot;
   SpeedGovernorParams g;
-  g.enabled = true;
   g.margin = 0.0;
   const double dt = 0.02;
   std::mt19937_64 rng(3);
@@ -125,7 +124,6 @@ TEST(GovernSpeed, TheRobotCanAlwaysStopBeforeContact) {
 TEST(GovernSpeed, InTheLoopTheRobotNeverTouches) {
   RobotConfig robot;
   SpeedGovernorParams g;
-  g.enabled = true;
   g.margin = 0.005;
   const double dt = 0.02;
   std::mt19937_64 rng(11);
@@ -161,7 +159,6 @@ TEST(GovernSpeed, InTheLoopTheRobotNeverTouches) {
 TEST(GovernSpeed, LeavesAFreeOrTurningCommandAlone) {
   RobotConfig robot;
   SpeedGovernorParams g;
-  g.enabled = true;
   const WheelSpeeds fast{0.4, 0.4};
   const auto far = wall_ahead(3.0), near = wall_ahead(0.15);
   EXPECT_EQ(govern_speed(fast, std::nullopt, far, robot, g, 0.02).right, 0.4);
