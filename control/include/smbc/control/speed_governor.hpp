@@ -1,12 +1,16 @@
 // Not in the paper: a speed governor on the wheel command, from the body's free distance along
 // the arc that the command drives.
-//   The robot, a disc of the body radius plus a margin (for a hit already within the margin, plus
-//   the inner margin), follows the command's arc (curvature omega / v). The free distance s is the arc length before the disc first touches a hit point of
-//   the scan. The forward speed is capped so that the robot can still stop within s after one more
-//   reaction time t (the control period plus latency), braking at a share of the wheels'
-//   acceleration limit a: v t + v^2 / (2 a) <= s. The turn rate is kept (a disc that turns in place
-//   touches nothing new), and the wheels spend the rest of their acceleration on it. While the
-//   wheels change over, the robot still runs on the arc it was applying: s is the shorter of the two.
+//   1. The robot is a disc of the body radius plus a margin; a hit already within the margin counts
+//      against the body plus the inner margin, and one within that may come no closer.
+//   2. The free distance s is the arc length along the command's arc (curvature omega / v) before
+//      the disc first touches a hit point of the scan; while the wheels change over, the robot still
+//      runs on the applied arc, so s is the shorter of the two.
+//   3. The forward speed is lowered, the turn rate kept (a disc that turns in place touches nothing
+//      new), until the robot can still stop within s after one more reaction time t (the control
+//      period plus latency), braking at a share of the wheels' acceleration limit a:
+//      v t + v^2 / (2 a) <= s.
+//   4. Braking, no wheel speeds up in the direction of travel, so that the wheels' acceleration
+//      goes into the stop rather than into the turn.
 // A cap, not a behaviour: it acts only when the arc is blocked, and the paper's stack above it is
 // unchanged. The sensed hit points are all it knows, so an edge between two rays is met by the margin.
 #pragma once
