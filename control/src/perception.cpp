@@ -13,8 +13,6 @@ bool counts(const RangeReading& r, double ignore_beyond) {
   return r.hit && std::isfinite(r.range) && r.range <= ignore_beyond;
 }
 
-Vec2 endpoint(const RangeReading& r) { return r.range * Vec2(std::cos(r.bearing), std::sin(r.bearing)); }
-
 }  // namespace
 
 ObstacleForce obstacle_force(std::span<const RangeReading> ranges, double heading, double k_rep,
@@ -59,7 +57,7 @@ ObstacleForce obstacle_force(std::span<const RangeReading> ranges, double headin
     const std::size_t prev = (i + n - 1) % n;
     weight[i] = kept(i) ? falloff(ranges[i].range - nearest) : 0.0;
     link[i] = kept(prev) && kept(i)
-                  ? falloff((endpoint(ranges[i]) - endpoint(ranges[prev])).norm() - filter.cluster_gap)
+                  ? falloff((hit_point(ranges[i]) - hit_point(ranges[prev])).norm() - filter.cluster_gap)
                   : 0.0;
   }
   for (std::size_t k = 0; k < 2 * n; ++k) {

@@ -53,7 +53,7 @@ double free_distance(const WheelSpeeds& w, std::span<const RangeReading> ranges,
     if (!r.hit || !std::isfinite(r.range)) continue;
     // Backwards: the point mirrored (x -> -x) and the robot facing the other way; omega / v, with v
     // negative, is already the curvature in that mirrored frame.
-    const Vec2 p = r.range * Vec2(std::cos(r.bearing), std::sin(r.bearing));
+    const Vec2 p = hit_point(r);
     // Within the inner disc already (the body touching, or nearly): it may not come any closer.
     const double contact = r.range > rho ? rho : r.range > inner ? inner : r.range - 1e-6;
     free = std::min(free, arc_free_distance(v > 0.0 ? p : Vec2(-p.x(), p.y()), kappa, contact));

@@ -2,6 +2,8 @@
 // yaw counter-clockwise from +x).
 #pragma once
 
+#include <cmath>
+
 #include <Eigen/Core>
 
 namespace smbc::control {
@@ -38,5 +40,8 @@ struct RangeReading {
   double range = 0.0;    // m, valid only when hit
   bool hit = false;      // false: nothing within the sensor's range, or the reading dropped out
 };
+
+// The hit point of a ray, in the robot frame.
+inline Vec2 hit_point(const RangeReading& r) { return r.range * Vec2(std::cos(r.bearing), std::sin(r.bearing)); }
 
 }  // namespace smbc::control
