@@ -17,10 +17,10 @@ GoalErrors goal_errors(const Pose2& pose, const Vec2& goal, double k_att) {
 BehaviourOutput DriveToGoal::step(const Perception& in) {
   const GoalErrors g = goal_errors(in.pose, in.goal, params_.k_att);
   // Eq. 20, b = 1 (eq. 18: G_dot = u).
-  const double u_r = smc_step(r_, g.e_r, 1.0, params_.d_r, in.dt);
-  const double u_phi = smc_step(phi_, g.e_phi, 1.0, params_.d_phi, in.dt);
-  r_ = {u_r, g.e_r};
-  phi_ = {u_phi, g.e_phi};
+  const double u_r = behaviour_smc_step(r_, g.e_r, params_.d_r, in.dt);
+  const double u_phi = behaviour_smc_step(phi_, g.e_phi, params_.d_phi, in.dt);
+  r_ = {u_r, g.e_r, in.dt};
+  phi_ = {u_phi, g.e_phi, in.dt};
   const double theta_dtg = heading_from_force_rates(u_r, u_phi, g.theta);  // eq. 21
   return {core::wrap_half(theta_dtg - g.theta), 1.0};
 }

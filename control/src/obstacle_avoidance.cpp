@@ -51,10 +51,10 @@ BehaviourOutput ObstacleAvoidance::step(const Perception& in) {
   const double e_r = mag * std::cos(target) - mag * std::cos(theta);
   const double e_phi = mag * std::sin(target) - mag * sin_theta;
   // Eq. 15, b = 1 (eq. 13).
-  const double u_r = smc_step(r_, e_r, 1.0, params_.d_r, in.dt);
-  const double u_phi = smc_step(phi_, e_phi, 1.0, params_.d_phi, in.dt);
-  r_ = {u_r, e_r};
-  phi_ = {u_phi, e_phi};
+  const double u_r = behaviour_smc_step(r_, e_r, params_.d_r, in.dt);
+  const double u_phi = behaviour_smc_step(phi_, e_phi, params_.d_phi, in.dt);
+  r_ = {u_r, e_r, in.dt};
+  phi_ = {u_phi, e_phi, in.dt};
   const double theta_oa = heading_from_force_rates(u_r, u_phi, theta);  // eq. 16
 
   const double a = avoidance_weight(velocity_force_angle(phi, obs.force), params_.weight) *  // eq. 22

@@ -41,6 +41,28 @@ TEST(DriveToGoal, FirstStepHalvesTheHeadingError) {
   }
 }
 
+// With D = 0 eq. 20 telescopes to u_k dt_k = sigma_k, so every step, not only the first, asks for half
+// of the heading error, whatever the periods were (a live camera's frames come 18-45 ms apart).
+// With smc_step's unscaled history the same walk asks for anything from the wrong way to 4x the
+// error (measured 2026-12-22).
+TEST(DriveToGoal, EveryStepHalvesTheHeadingErrorUnderAJitteryPeriod) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-3.0, 3.0), yaw(-M_PI, M_PI), period(0.018, 0.045);
+  DriveToGoal dtg({});
+  const Vec2 goal(0.5, -0.25);
+  int checked = 0;
+  for (int i = 0; i < 2000; ++i) {
+    Perception p = at(u(rng), u(rng), yaw(rng), goal);
+    p.dt = period(rng);
+    const GoalErrors g = goal_errors(p.pose, p.goal, 1.0);
+    const BehaviourOutput out = dtg.step(p);
+    if (std::abs(std::abs(g.theta) - M_PI) < 1e-3) continue;
+    EXPECT_NEAR(out.dphi, -g.theta / 2.0, 1e-6) << "step " << i;
+    ++checked;
+  }
+  EXPECT_GT(checked, 1900);
+}
+
 TEST(DriveToGoal, FacingTheGoalAsksForNoChange) {
   DriveToGoal dtg({});
   const BehaviourOutput out = dtg.step(at(0, 0, std::atan2(1.0, 2.0), {2.0, 1.0}));

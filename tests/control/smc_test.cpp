@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 using smbc::control::smc_step;
 using smbc::control::SmcChannel;
@@ -53,3 +54,33 @@ TEST(SmcStep, IsEquationSevenWhenBIsOne) {
   // u_k = u_{k-1} + (1/dt)((1 + dt D) sigma_k - sigma_{k-1}): 0.2 + (1/0.01)(1.02*0.5 - 0.4) = 11.2
   EXPECT_NEAR(smc_step({0.2, 0.4}, 0.5, 1.0, 2.0, 0.01), 11.2, 1e-12);
 }
+
+// The behaviours' step is smc_step exactly at a fixed period (bit for bit: the stack's results at
+// a fixed period do not change), and its history is a time integral at any period: halving the
+// period and doubling the steps over a constant sigma gives the same dt u.
+TEST(BehaviourSmcStep, IsSmcStepAtAFixedPeriodAndAnIntegralOverTime) {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> sig(-2.0, 2.0);
+  smbc::control::BehaviourChannel b;
+  SmcChannel c;
+  for (int i = 0; i < 200; ++i) {
+    const double sigma = sig(rng);
+    const double ub = smbc::control::behaviour_smc_step(b, sigma, 0.5, 0.02);
+    const double uc = smc_step(c, sigma, 1.0, 0.5, 0.02);
+    ASSERT_EQ(ub, uc) << "step " << i;
+    b = {ub, sigma, 0.02};
+    c = {uc, sigma};
+  }
+  auto run = [](double dt, int steps) {
+    smbc::control::BehaviourChannel ch;
+    double u = 0.0;
+    for (int i = 0; i < steps; ++i) {
+      u = smbc::control::behaviour_smc_step(ch, 0.3, 0.5, dt);
+      ch = {u, 0.3, dt};
+    }
+    return u * dt;  // = sigma + D * sigma * (total time)
+  };
+  EXPECT_NEAR(run(0.02, 50), 0.3 + 0.5 * 0.3 * 1.0, 1e-12);
+  EXPECT_NEAR(run(0.01, 100), 0.3 + 0.5 * 0.3 * 1.0, 1e-12);
+}
+

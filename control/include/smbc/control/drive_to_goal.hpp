@@ -38,7 +38,7 @@ class DriveToGoal final : public Behaviour {
 
  private:
   DriveToGoalParams params_;
-  SmcChannel r_, phi_;
+  BehaviourChannel r_, phi_;
 };
 
 }  // namespace smbc::control

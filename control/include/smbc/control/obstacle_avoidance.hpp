@@ -60,7 +60,7 @@ class ObstacleAvoidance final : public Behaviour {
 
  private:
   ObstacleAvoidanceParams params_;
-  SmcChannel r_, phi_;
+  BehaviourChannel r_, phi_;
   int side_ = 0;  // s of step 3; 0 = no obstacle in the current encounter
 };
 

@@ -22,4 +22,23 @@ inline double smc_step(const SmcChannel& prev, double sigma, double b, double D,
   return prev.u + ((1.0 + dt * D) * sigma - prev.sigma) / (b * dt);
 }
 
+// The behaviours' channels (eq. 15, 20; b = 1 by eq. 13). Their u only sets a direction, the ratio
+// of two channels stepped together, and the step telescopes to dt_k u_k = sigma_k + D sum_j dt_j
+// sigma_j, but only while the period is fixed. A live camera's is not (`smbc run` on the door
+// scenario's stream: frames 18-45 ms apart): unscaled, every change of period leaves a step of old
+// history in u, and the direction drifts away from the geometry (DTG asked for 0 where half of a
+// 1.2 rad heading error was due, and the robot circled a corner for 50 s). So the history is carried
+// in the current period's units, u_{k-1} dt_{k-1} / dt_k. At a fixed period that factor is exactly 1
+// and this is smc_step bit for bit.
+struct BehaviourChannel {
+  double u = 0.0;
+  double sigma = 0.0;
+  double dt = 0.0;  // s, the period u was computed for; 0 before the first step
+};
+
+inline double behaviour_smc_step(const BehaviourChannel& prev, double sigma, double D, double dt) {
+  const double carried = prev.dt > 0.0 ? prev.u * (prev.dt / dt) : prev.u;
+  return carried + ((1.0 + dt * D) * sigma - prev.sigma) / dt;
+}
+
 }  // namespace smbc::control
