@@ -14,13 +14,14 @@ namespace {
 using namespace smbc;
 namespace fs = std::filesystem;
 
-// The controller does not pass the second door in every live run: over the stream's timing jitter
-// (frames 18-45 ms apart) about 1 loop in 5 reaches the second room's lower door at an angle, where
-// the summed repulsion of its two posts reads as one wall, and follows the wall away from it until
-// the 90 s run ends (measured 2026-12-22: 6 of 26 loops, at OA gains 2 and 0.5 alike; never with exact
-// sensing or the in-process camera; 0 of 8 with the opt-in nearest_obstacle layer). So a second loop
-// is allowed, and a failed first one is printed: the live path (stream, detection, commands,
-// watchdog) is what this test checks.
+// Until 2026-12-22 about 1 loop in 5 did not pass the second door: the behaviours' sliding-mode
+// history was not scaled to the stream's jittery period (frames 18-45 ms apart), DTG's direction
+// drifted, and the robot circled the first room's corner or the second room until the 90 s ended
+// (never with exact sensing or the in-process camera, whose period is fixed). With the history
+// carried in the current period's units (smc.hpp, behaviour_smc_step), 10 of 10 loops reached the
+// goal in 33.1-39.2 s (33.26 s with exact sensing). A second loop is still allowed, and a failed
+// first one printed, for a machine loaded enough to starve the real-time table: the live path
+// (stream, detection, commands, watchdog) is what this test checks.
 TEST(DoorsClosedLoop, RobotPassesBothDoorsOverTheLiveStream) {
   if (SMBC_SANITIZED) GTEST_SKIP() << "real-time closed loop: not run under the sanitizers";
   const fs::path root = SMBC_SOURCE_DIR;
