@@ -82,6 +82,10 @@ void validate(const ControllerParams& p, const RobotConfig& r) {
   non_negative("governor.latency", p.governor.latency);
   require(p.governor.brake_share > 0.0 && p.governor.brake_share <= 1.0, "governor.brake_share", "must be in (0, 1]",
           p.governor.brake_share);
+  positive("escape.stall_time", p.escape.stall_time);
+  non_negative("escape.progress", p.escape.progress);
+  positive("escape.sweep_time", p.escape.sweep_time);
+  positive("escape.leave_clear", p.escape.leave_clear);
   non_negative("motion.d_r", p.motion.d_r);
   non_negative("motion.d_phi", p.motion.d_phi);
   positive("motion.lookahead", p.motion.lookahead);
@@ -99,7 +103,10 @@ ControllerParams effective(ControllerParams p) {
     p.oa.d_far = 0.0;
     p.nearest_obstacle = false;
   }
-  if (p.kind != ControllerKind::Smc) p.governor.enabled = false;  // ours: not in the print or the baseline
+  if (p.kind != ControllerKind::Smc) {  // ours: not in the print or the baseline
+    p.governor.enabled = false;
+    p.escape.enabled = false;
+  }
   return p;
 }
 
@@ -111,6 +118,8 @@ Controller::Controller(const ControllerParams& params, const RobotConfig& robot)
   if (params_.kind == ControllerKind::PotentialField) {
     add_layer(std::make_unique<PotentialField>(params_.dtg.k_att));
   } else {
+    if (params_.escape.enabled)
+      add_layer(std::make_unique<Escape>(params_.escape, params_.oa.d_safe, robot_.body_radius + params_.oa.stop_margin));
     add_layer(std::make_unique<ObstacleAvoidance>(params_.oa));
     add_layer(std::make_unique<DriveToGoal>(params_.dtg));
   }
@@ -173,7 +182,8 @@ ControlOutput Controller::compute(const ControlInput& in, const WheelSpeeds& app
   ray_scratch_.resize(std::max(ray_scratch_.size(), 2 * in.ranges.size()));
   const Perception per{in.t, in.dt, in.pose, in.goal, robot_,
                        obstacle_force(in.ranges, in.pose.yaw, params_.k_rep,
-                                      obstacle_filter(params_, robot_, goal_distance), ray_scratch_)};
+                                      obstacle_filter(params_, robot_, goal_distance), ray_scratch_),
+                       in.ranges};
   out.trace.f_obs = per.obstacles.force.norm();
   if (out.trace.f_obs > 0.0) out.trace.f_obs_dir = std::atan2(per.obstacles.force.y(), per.obstacles.force.x());
   if (goal_distance > 0.0) out.trace.f_atr_dir = std::atan2(to_goal.y(), to_goal.x());

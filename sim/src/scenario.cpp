@@ -169,6 +169,10 @@ constexpr std::pair<std::string_view, std::string_view> kControllerKeys[] = {
     {"velocity.turn_min_scale", "turn_min_scale"},
     {"velocity.turn_full", "turn_full_deg"},
     {"oa.d_far", "d_far"},
+    {"escape.stall_time", "escape_stall_time"},
+    {"escape.progress", "escape_progress"},
+    {"escape.sweep_time", "escape_sweep_time"},
+    {"escape.leave_clear", "escape_leave_clear"},
     {"motion.d_r", "motion_d_r"},
     {"motion.d_phi", "motion_d_phi"},
     {"motion.lookahead", "lookahead"},
@@ -222,6 +226,11 @@ control::ControllerParams read_controller_params(core::MapReader& r, control::Co
   p.governor.inner_margin = r.non_negative("governor_inner_margin", p.governor.inner_margin);
   p.governor.latency = r.non_negative("governor_latency", p.governor.latency);
   p.governor.brake_share = r.positive("governor_brake_share", p.governor.brake_share);
+  p.escape.enabled = r.boolean("escape", p.escape.enabled);
+  p.escape.stall_time = r.positive("escape_stall_time", p.escape.stall_time);
+  p.escape.progress = r.non_negative("escape_progress", p.escape.progress);
+  p.escape.sweep_time = r.positive("escape_sweep_time", p.escape.sweep_time);
+  p.escape.leave_clear = r.positive("escape_leave_clear", p.escape.leave_clear);
   p.motion.d_r = r.non_negative("motion_d_r", p.motion.d_r);
   p.motion.d_phi = r.non_negative("motion_d_phi", p.motion.d_phi);
   p.motion.lookahead = r.positive("lookahead", p.motion.lookahead);
@@ -283,6 +292,11 @@ std::string robots_yaml(const Scenario& sc, const YAML::Node& vision) {
   num(out, "governor_inner_margin", c.governor.inner_margin);
   num(out, "governor_latency", c.governor.latency);
   num(out, "governor_brake_share", c.governor.brake_share);
+  out << YAML::Key << "escape" << YAML::Value << c.escape.enabled;
+  num(out, "escape_stall_time", c.escape.stall_time);
+  num(out, "escape_progress", c.escape.progress);
+  num(out, "escape_sweep_time", c.escape.sweep_time);
+  num(out, "escape_leave_clear", c.escape.leave_clear);
   num(out, "motion_d_r", c.motion.d_r);
   num(out, "motion_d_phi", c.motion.d_phi);
   num(out, "lookahead", c.motion.lookahead);

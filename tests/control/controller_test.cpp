@@ -151,13 +151,18 @@ void expect_consistent(const ControlOutput& out, ControllerKind kind, double yaw
     EXPECT_EQ(t.dphi_oa, 0.0);
     EXPECT_EQ(t.dphi_dtg, 0.0);
   } else {
-    ASSERT_EQ(layers.size(), 2u);
-    EXPECT_EQ(layers[0].name, "oa");  // priority order: OA over DTG
-    EXPECT_EQ(layers[1].name, "dtg");
-    EXPECT_EQ(t.a, layers[0].weight);
-    EXPECT_EQ(t.dphi_oa, layers[0].dphi);
-    EXPECT_EQ(t.b, layers[1].weight);
-    EXPECT_EQ(t.dphi_dtg, layers[1].dphi);
+    // Priority order: smc's escape (escape.hpp) over OA over DTG.
+    const std::size_t oa = kind == ControllerKind::Smc ? 1 : 0;
+    ASSERT_EQ(layers.size(), oa + 2);
+    if (oa == 1) {
+      EXPECT_EQ(layers[0].name, "escape");
+    }
+    EXPECT_EQ(layers[oa].name, "oa");
+    EXPECT_EQ(layers[oa + 1].name, "dtg");
+    EXPECT_EQ(t.a, layers[oa].weight);
+    EXPECT_EQ(t.dphi_oa, layers[oa].dphi);
+    EXPECT_EQ(t.b, layers[oa + 1].weight);
+    EXPECT_EQ(t.dphi_dtg, layers[oa + 1].dphi);
   }
   double sum = 0.0, phi_ref = yaw, used = 0.0;
   for (const LayerTrace& l : layers) {
@@ -190,12 +195,15 @@ TEST(Controller, TraceListsTheLayersInPriorityOrder) {
   const ControlInput in{0.0, 0.02, {0.0, 0.0, 0.0}, true, {3.0, 0.0}, one};
   Controller c({}, {});
   const ControlOutput out = c.step(in);
-  ASSERT_EQ(out.trace.layers().size(), 2u);
-  EXPECT_NEAR(out.trace.layers()[0].claim, std::cos(0.5), 1e-12);
-  EXPECT_NEAR(out.trace.layers()[0].weight, std::cos(0.5), 1e-12);
-  EXPECT_DOUBLE_EQ(out.trace.layers()[1].claim, 1.0);
-  EXPECT_NEAR(out.trace.layers()[1].weight, 1.0 - std::cos(0.5), 1e-12);
-  EXPECT_NE(out.trace.layers()[0].dphi, 0.0);
+  // The escape (escape.hpp) on top claims nothing before the robot has stalled.
+  ASSERT_EQ(out.trace.layers().size(), 3u);
+  EXPECT_EQ(out.trace.layers()[0].name, "escape");
+  EXPECT_EQ(out.trace.layers()[0].weight, 0.0);
+  EXPECT_NEAR(out.trace.layers()[1].claim, std::cos(0.5), 1e-12);
+  EXPECT_NEAR(out.trace.layers()[1].weight, std::cos(0.5), 1e-12);
+  EXPECT_DOUBLE_EQ(out.trace.layers()[2].claim, 1.0);
+  EXPECT_NEAR(out.trace.layers()[2].weight, 1.0 - std::cos(0.5), 1e-12);
+  EXPECT_NE(out.trace.layers()[1].dphi, 0.0);
   expect_consistent(out, ControllerKind::Smc, 0.0);
 
   // Closed loop past a disc of radius 0.3 m, every tick, for every controller; then the goal.
@@ -238,9 +246,10 @@ TEST(Controller, TraceListsTheLayersInPriorityOrder) {
 TEST(Controller, TraceOfALostPoseListsTheLayersWithZeros) {
   Controller c({}, {});
   const ControlOutput out = c.step({0.0, 0.02, {0.0, 0.0, 0.0}, false, {3.0, 0.0}, {}});
-  ASSERT_EQ(out.trace.layers().size(), 2u);
-  EXPECT_EQ(out.trace.layers()[0].name, "oa");
-  EXPECT_EQ(out.trace.layers()[1].name, "dtg");
+  ASSERT_EQ(out.trace.layers().size(), 3u);
+  EXPECT_EQ(out.trace.layers()[0].name, "escape");
+  EXPECT_EQ(out.trace.layers()[1].name, "oa");
+  EXPECT_EQ(out.trace.layers()[2].name, "dtg");
   for (const LayerTrace& l : out.trace.layers()) EXPECT_EQ(l.weight, 0.0);
   EXPECT_EQ(out.trace.b, 0.0);
 }
@@ -265,14 +274,18 @@ TEST(Controller, StepDoesNotAllocate) {
     std::vector<ControlOutput> kept;
     kept.reserve(400);
     const long before = g_allocations.load();
+    bool escaped = false;
     for (int k = 0; k < 400; ++k) {
-      in.t = k * 0.02;
+      in.t = k * 0.4;  // 40 s between lost poses: the robot, held still, stalls and smc escapes
       in.pose.yaw = std::fmod(0.3 + 0.01 * k, 3.0);
       in.pose_valid = k % 100 != 50;                                  // a lost pose now and then
       in.goal = k % 100 == 99 ? in.pose.position() : Vec2{5.0, 1.0};  // and an arrival
       kept.push_back(c.step(in));
+      escaped |= kept.back().trace.layers()[0].name == "escape" && kept.back().trace.layers()[0].weight > 0.0;
     }
     EXPECT_EQ(g_allocations.load() - before, 0) << to_string(kind) << (p.nearest_obstacle ? " + nearest" : "");
-    EXPECT_EQ(kept.back().trace.layers().size(), kind == ControllerKind::PotentialField ? 1u : 2u);
+    const std::size_t layers = kind == ControllerKind::PotentialField ? 1u : kind == ControllerKind::Smc ? 3u : 2u;
+    EXPECT_EQ(kept.back().trace.layers().size(), layers);
+    EXPECT_EQ(escaped, kind == ControllerKind::Smc);
   }
 }

@@ -17,6 +17,7 @@
 
 #include "smbc/control/behaviour.hpp"
 #include "smbc/control/drive_to_goal.hpp"
+#include "smbc/control/escape.hpp"
 #include "smbc/control/motion_controller.hpp"
 #include "smbc/control/obstacle_avoidance.hpp"
 #include "smbc/control/speed_governor.hpp"
@@ -65,6 +66,9 @@ struct ControllerParams {
   // Not in the paper (smc only, on by default): the wheel command's forward speed capped
   // by the free distance along its arc (speed_governor.hpp).
   SpeedGovernorParams governor;
+  // Not in the paper (smc only, on by default): boundary following out of local minima and loops
+  // (escape.hpp), above OA.
+  EscapeParams escape;
   MotionControllerParams motion;
 };
 

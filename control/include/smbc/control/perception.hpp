@@ -52,6 +52,7 @@ struct Perception {
   Vec2 goal = Vec2::Zero();
   RobotConfig robot;
   ObstacleForce obstacles;
+  std::span<const RangeReading> ranges;  // the scan eq. 9 was built from, for layers that need the rays
 };
 
 }  // namespace smbc::control

@@ -1,0 +1,100 @@
+#include "smbc/control/escape.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include "smbc/control/speed_governor.hpp"
+#include "smbc/core/angle.hpp"
+
+namespace smbc::control {
+
+namespace {
+
+bool usable(const RangeReading& r) { return r.hit && std::isfinite(r.range); }
+
+// Bearing (world frame) from the robot to the goal.
+double goal_bearing(const Perception& in) {
+  const Vec2 g = in.goal - in.pose.position();
+  return std::atan2(g.y(), g.x());
+}
+
+}  // namespace
+
+bool path_free(const Perception& in, double direction, double radius, double length) {
+  // The hits in a frame whose +x points along `direction`: a straight line of curvature 0 there.
+  const double rot = in.pose.yaw - direction;
+  for (const RangeReading& r : in.ranges) {
+    if (!usable(r)) continue;
+    const RangeReading turned{r.bearing + rot, r.range, true};
+    if (arc_free_distance(hit_point(turned), 0.0, radius) < length) return false;
+  }
+  return true;
+}
+
+FollowHeading follow_heading(const Perception& in, int side, double radius, double look_ahead, double sense_range) {
+  // Nothing on the followed side within sense_range: the boundary is lost.
+  bool seen = false;
+  for (const RangeReading& r : in.ranges)
+    if (usable(r) && r.range <= sense_range && side * std::sin(r.bearing) <= 0.0) seen = true;
+  if (!seen) return {};
+  // The hand rule: from 45 degrees toward the followed side, turning away from it, the first free
+  // heading. Not from square to it: a robot so far from the boundary would turn in place, and keep
+  // turning, its candidates turning with it.
+  constexpr double kStep = std::numbers::pi / 36.0;  // 5 degrees
+  constexpr int kSteps = 45;                         // to 180 degrees on the other side
+  for (int k = 0; k <= kSteps; ++k) {
+    const double heading = core::wrap_angle(in.pose.yaw + side * (-std::numbers::pi / 4.0 + k * kStep));
+    if (path_free(in, heading, radius, look_ahead)) return {true, heading};
+  }
+  return {};
+}
+
+bool goal_path_free(const Perception& in, double radius, double clear) {
+  const double goal_distance = (in.goal - in.pose.position()).norm();
+  return path_free(in, goal_bearing(in), radius, std::min(goal_distance, clear));
+}
+
+BehaviourOutput Escape::step(const Perception& in) {
+  const double d = (in.goal - in.pose.position()).norm();
+  if (!started_ || d < best_ - params_.progress) {  // step 1
+    started_ = true;
+    best_ = d;
+    t_best_ = in.t;
+  }
+  if (following_) {
+    if (d < d_enter_ - params_.progress && goal_path_free(in, stop_range_, params_.leave_clear)) {  // step 4
+      following_ = false;
+      best_ = std::min(best_, d);
+      t_best_ = in.t;
+      return {};
+    }
+    if (in.t - t_flip_ >= sweep_) {  // step 2
+      side_ = -side_;
+      t_flip_ = in.t;
+      sweep_ *= 2.0;
+    }
+  } else {
+    if (in.t - t_best_ < params_.stall_time) return {};
+    // Step 2, from the nearest hit, whatever its side.
+    const RangeReading* nearest = nullptr;
+    for (const RangeReading& r : in.ranges)
+      if (usable(r) && (!nearest || r.range < nearest->range)) nearest = &r;
+    if (!nearest) return {};
+    side_ = core::wrap_angle(goal_bearing(in) - (in.pose.yaw + nearest->bearing)) >= 0.0 ? 1 : -1;
+    following_ = true;
+    d_enter_ = d;
+    t_flip_ = in.t;
+    sweep_ = params_.sweep_time;
+  }
+  const FollowHeading f = follow_heading(in, side_, stop_range_, follow_range_, 2.0 * follow_range_);  // step 3
+  if (!f.found) {  // the boundary is out of sight (a robot that went away): OA and DTG again
+    following_ = false;
+    t_best_ = in.t;
+    return {};
+  }
+  return {core::wrap_angle(f.heading - in.pose.yaw), 1.0};
+}
+
+}  // namespace smbc::control

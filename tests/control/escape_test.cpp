@@ -1,0 +1,175 @@
+#include "smbc/control/escape.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#include "smbc/control/controller.hpp"
+#include "smbc/core/angle.hpp"
+
+using namespace smbc::control;
+namespace core = smbc::core;
+
+namespace {
+
+constexpr double kFollow = 0.4, kStop = 0.15;
+
+// A robot at (x, y) heading `yaw`, the goal at `goal`, seeing `rays` (robot frame).
+struct Scene {
+  std::vector<RangeReading> rays;
+  Perception p;
+  Scene(double x, double y, double yaw, Vec2 goal, std::vector<RangeReading> r) : rays(std::move(r)) {
+    p.dt = 0.02;
+    p.pose = {x, y, yaw};
+    p.goal = goal;
+    p.ranges = rays;
+    p.obstacles = obstacle_force(p.ranges, yaw, 1.0);
+  }
+};
+
+}  // namespace
+
+namespace {
+
+// A straight wall along the robot's heading, `d` to its right (side +1) or left (-1), seen by rays
+// every 2 degrees up to 3 m.
+std::vector<RangeReading> wall_beside(double d, int side) {
+  std::vector<RangeReading> rays;
+  for (int k = -179; k <= 180; k += 2) {
+    const double b = k * std::numbers::pi / 180.0;
+    const double s = -side * std::sin(b);  // > 0 toward the wall
+    if (s > 1e-9 && d / s <= 3.0) rays.push_back({b, d / s, true});
+  }
+  return rays;
+}
+
+}  // namespace
+
+// Step 3, the hand rule along a wall: further than the disc's radius plus the look-ahead's reach
+// it converges on the wall, just outside the radius it runs parallel, within the radius it turns
+// away; on the other side the signs mirror.
+TEST(Escape, FollowHeadingConvergesOnAWallThenRunsParallel) {
+  for (int side : {1, -1}) {
+    auto heading = [&](double d) {
+      const Scene s(0, 0, 0.3, {5, 0}, wall_beside(d, side));
+      const FollowHeading f = follow_heading(s.p, side, kStop, kFollow, 2.0 * kFollow);
+      EXPECT_TRUE(f.found) << d;
+      return core::wrap_angle(f.heading - 0.3);
+    };
+    EXPECT_LT(side * heading(0.3), -0.1);  // toward the wall
+    EXPECT_NEAR(heading(kStop + 0.01), 0.0, 1e-9);
+    EXPECT_GT(side * heading(kStop - 0.03), 0.1);  // away from it
+    // Converging, the disc's path just clears the wall within the look-ahead: sin(a) <= (d - r) / L.
+    const double a = std::abs(heading(0.3));
+    EXPECT_LE(kFollow * std::sin(a), 0.3 - kStop + 1e-9);
+    EXPECT_GT(kFollow * std::sin(a + 5.0 * std::numbers::pi / 180.0), 0.3 - kStop);
+  }
+}
+
+// Nothing on the followed side within the sense range, or nowhere free to go: no heading.
+TEST(Escape, FollowHeadingNeedsTheBoundaryOnItsSideAndAFreeHeading) {
+  const Scene left_only(0, 0, 0, {5, 0}, wall_beside(0.3, -1));
+  EXPECT_FALSE(follow_heading(left_only.p, 1, kStop, kFollow, 2.0 * kFollow).found);
+  EXPECT_TRUE(follow_heading(left_only.p, -1, kStop, kFollow, 2.0 * kFollow).found);
+  const Scene far(0, 0, 0, {5, 0}, wall_beside(1.0, 1));
+  EXPECT_FALSE(follow_heading(far.p, 1, kStop, kFollow, 2.0 * kFollow).found);
+  std::vector<RangeReading> ring;
+  for (int k = 0; k < 360; k += 2) ring.push_back({k * std::numbers::pi / 180.0, 0.2, true});
+  const Scene enclosed(0, 0, 0, {5, 0}, ring);
+  EXPECT_FALSE(follow_heading(enclosed.p, 1, kStop, kFollow, 2.0 * kFollow).found);
+}
+
+TEST(Escape, PathFreeTestsABodyWideStraightPath) {
+  const Scene one(0, 0, 0.5, {3, 0}, {{0.05, 0.8, true}});  // the hit almost dead ahead
+  EXPECT_FALSE(path_free(one.p, 0.5, kStop, 1.0));
+  EXPECT_TRUE(path_free(one.p, 0.5, kStop, 0.5));            // beyond the length
+  EXPECT_TRUE(path_free(one.p, 0.5 + 0.5, kStop, 1.0));      // 0.35 m off that path
+  EXPECT_FALSE(path_free(one.p, 0.5 + 0.1, kStop, 1.0));     // 0.04 m off it
+}
+
+TEST(Escape, GoalPathFreeLooksTowardTheGoal) {
+  // The robot heads +x; the goal to its left: a hit ahead is beside that path, one to the left on it.
+  const Scene ahead(0, 0, 0, {0, 3}, {{0.0, 0.5, true}});
+  EXPECT_TRUE(goal_path_free(ahead.p, kStop, 1.0));
+  const Scene left(0, 0, 0, {0, 3}, {{std::numbers::pi / 2.0, 0.5, true}});
+  EXPECT_FALSE(goal_path_free(left.p, kStop, 1.0));
+  EXPECT_TRUE(goal_path_free(left.p, kStop, 0.3));
+  // The goal nearer than `clear`: only the way to it counts.
+  const Scene short_way(0, 0, 0, {0, 0.3}, {{std::numbers::pi / 2.0, 0.5, true}});
+  EXPECT_TRUE(goal_path_free(short_way.p, kStop, 1.0));
+}
+
+// Steps 1, 2 and 4 over time: a robot held still before a wall between it and the goal.
+TEST(Escape, StartsAfterTheStallFlipsSideByDoublingSweepsAndLeavesOnProgress) {
+  EscapeParams params;
+  params.enabled = true;
+  params.stall_time = 5.0;
+  params.sweep_time = 2.0;
+  Escape esc(params, kFollow, kStop);
+  // The wall dead ahead, the goal ahead and a little to the left: the side that turns toward the
+  // goal is +1 (turn left, the wall on the right).
+  const std::vector<RangeReading> wall{{0.0, 0.35, true}, {-0.4, 0.38, true}, {0.4, 0.38, true}};
+  std::vector<std::pair<double, int>> sides;  // (t, side) at every change
+  int last = 0;
+  for (int k = 0; k <= 1000; ++k) {  // 20 s
+    Scene s(0, 0, 0, {3, 0.2}, wall);
+    s.p.t = 0.02 * k;
+    const BehaviourOutput out = esc.step(s.p);
+    EXPECT_EQ(out.claim, esc.side() != 0 ? 1.0 : 0.0);
+    if (esc.side() != last) sides.emplace_back(s.p.t, last = esc.side());
+  }
+  ASSERT_EQ(sides.size(), 4u);
+  EXPECT_NEAR(sides[0].first, 5.0, 0.021);
+  EXPECT_EQ(sides[0].second, 1);
+  EXPECT_NEAR(sides[1].first, 7.0, 0.021);  // after sweep_time
+  EXPECT_EQ(sides[1].second, -1);
+  EXPECT_NEAR(sides[2].first, 11.0, 0.021);  // after twice that
+  EXPECT_EQ(sides[2].second, 1);
+  EXPECT_NEAR(sides[3].first, 19.0, 0.021);  // and four times
+  EXPECT_EQ(sides[3].second, -1);
+
+  // Closer by more than `progress` and nothing in the way: the escape ends, and the next stall
+  // needs stall_time again.
+  Scene through(2.0, 0.2, 0, {3, 0.2}, {{-std::numbers::pi / 2.0, 0.4, true}});
+  through.p.t = 20.02;
+  EXPECT_EQ(esc.step(through.p).claim, 0.0);
+  EXPECT_EQ(esc.side(), 0);
+  Scene stuck = through;
+  stuck.p.t = 24.0;
+  EXPECT_EQ(esc.step(stuck.p).claim, 0.0);
+}
+
+TEST(Escape, ClaimsNothingWhileTheRobotProgresses) {
+  EscapeParams params;
+  params.enabled = true;
+  params.stall_time = 1.0;
+  Escape esc(params, kFollow, kStop);
+  for (int k = 0; k < 2000; ++k) {  // 40 s toward a goal 10 m away, a wall beside
+    Scene s(0.005 * k, 0, 0, {10, 0}, {{-std::numbers::pi / 2.0, 0.3, true}});
+    s.p.t = 0.02 * k;
+    EXPECT_EQ(esc.step(s.p).claim, 0.0);
+  }
+}
+
+// Only smc stacks it, and only when enabled: escape, OA, DTG in that order.
+TEST(Escape, StackedBetweenOaAndDtgInSmcOnly) {
+  const RobotConfig robot;
+  for (ControllerKind kind : {ControllerKind::Smc, ControllerKind::PaperLiteral}) {
+    ControllerParams p;
+    p.kind = kind;
+    p.escape.enabled = true;
+    Controller c(p, robot);
+    ControlInput in;
+    in.dt = 0.02;
+    in.goal = {1, 0};
+    const ControlOutput out = c.step(in);
+    if (kind == ControllerKind::Smc) {
+      ASSERT_EQ(out.trace.layers().size(), 3u);
+      EXPECT_EQ(out.trace.layers()[0].name, "escape");
+    } else {
+      EXPECT_EQ(out.trace.layers().size(), 2u);
+    }
+  }
+}
