@@ -151,12 +151,12 @@ void expect_consistent(const ControlOutput& out, ControllerKind kind, double yaw
     EXPECT_EQ(t.dphi_oa, 0.0);
     EXPECT_EQ(t.dphi_dtg, 0.0);
   } else {
-    // Priority order: smc's escape (escape.hpp) over OA over DTG.
-    const std::size_t oa = kind == ControllerKind::Smc ? 1 : 0;
-    ASSERT_EQ(layers.size(), oa + 2);
+    // Priority order: the escape (escape.hpp, smc only, when enabled) over OA over DTG.
+    const std::size_t oa = layers[0].name == "escape" ? 1 : 0;
     if (oa == 1) {
-      EXPECT_EQ(layers[0].name, "escape");
+      EXPECT_EQ(kind, ControllerKind::Smc);
     }
+    ASSERT_EQ(layers.size(), oa + 2);
     EXPECT_EQ(layers[oa].name, "oa");
     EXPECT_EQ(layers[oa + 1].name, "dtg");
     EXPECT_EQ(t.a, layers[oa].weight);
@@ -195,15 +195,21 @@ TEST(Controller, TraceListsTheLayersInPriorityOrder) {
   const ControlInput in{0.0, 0.02, {0.0, 0.0, 0.0}, true, {3.0, 0.0}, one};
   Controller c({}, {});
   const ControlOutput out = c.step(in);
-  // The escape (escape.hpp) on top claims nothing before the robot has stalled.
-  ASSERT_EQ(out.trace.layers().size(), 3u);
-  EXPECT_EQ(out.trace.layers()[0].name, "escape");
-  EXPECT_EQ(out.trace.layers()[0].weight, 0.0);
-  EXPECT_NEAR(out.trace.layers()[1].claim, std::cos(0.5), 1e-12);
-  EXPECT_NEAR(out.trace.layers()[1].weight, std::cos(0.5), 1e-12);
-  EXPECT_DOUBLE_EQ(out.trace.layers()[2].claim, 1.0);
-  EXPECT_NEAR(out.trace.layers()[2].weight, 1.0 - std::cos(0.5), 1e-12);
-  EXPECT_NE(out.trace.layers()[1].dphi, 0.0);
+  ASSERT_EQ(out.trace.layers().size(), 2u);
+  EXPECT_NEAR(out.trace.layers()[0].claim, std::cos(0.5), 1e-12);
+  EXPECT_NEAR(out.trace.layers()[0].weight, std::cos(0.5), 1e-12);
+  EXPECT_DOUBLE_EQ(out.trace.layers()[1].claim, 1.0);
+  EXPECT_NEAR(out.trace.layers()[1].weight, 1.0 - std::cos(0.5), 1e-12);
+  EXPECT_NE(out.trace.layers()[0].dphi, 0.0);
+  // With the escape (escape.hpp) on top: it claims nothing before the robot has stalled.
+  ControllerParams with_escape;
+  with_escape.escape.enabled = true;
+  const ControlOutput esc = Controller(with_escape, {}).step(in);
+  ASSERT_EQ(esc.trace.layers().size(), 3u);
+  EXPECT_EQ(esc.trace.layers()[0].name, "escape");
+  EXPECT_EQ(esc.trace.layers()[0].weight, 0.0);
+  EXPECT_EQ(esc.trace.layers()[1].weight, out.trace.layers()[0].weight);
+  expect_consistent(esc, ControllerKind::Smc, 0.0);
   expect_consistent(out, ControllerKind::Smc, 0.0);
 
   // Closed loop past a disc of radius 0.3 m, every tick, for every controller; then the goal.
@@ -246,10 +252,9 @@ TEST(Controller, TraceListsTheLayersInPriorityOrder) {
 TEST(Controller, TraceOfALostPoseListsTheLayersWithZeros) {
   Controller c({}, {});
   const ControlOutput out = c.step({0.0, 0.02, {0.0, 0.0, 0.0}, false, {3.0, 0.0}, {}});
-  ASSERT_EQ(out.trace.layers().size(), 3u);
-  EXPECT_EQ(out.trace.layers()[0].name, "escape");
-  EXPECT_EQ(out.trace.layers()[1].name, "oa");
-  EXPECT_EQ(out.trace.layers()[2].name, "dtg");
+  ASSERT_EQ(out.trace.layers().size(), 2u);
+  EXPECT_EQ(out.trace.layers()[0].name, "oa");
+  EXPECT_EQ(out.trace.layers()[1].name, "dtg");
   for (const LayerTrace& l : out.trace.layers()) EXPECT_EQ(l.weight, 0.0);
   EXPECT_EQ(out.trace.b, 0.0);
 }
@@ -267,6 +272,7 @@ TEST(Controller, StepDoesNotAllocate) {
     p.kind = kind;
     p.nearest_obstacle = run == 3;
     p.nearest_fade = 0.1;
+    p.escape.enabled = true;  // smc only
     Controller c(p, {});
     std::vector<RangeReading> rays(16);
     for (int i = 0; i < 16; ++i) rays[i] = {i * M_PI / 8, 0.2 + 0.03 * i, i % 3 != 0};

@@ -1,4 +1,4 @@
-// Not in the paper (smc only): a local-minimum and loop escape by boundary following, after the
+// Not in the paper (smc only, opt-in): a local-minimum and loop escape by boundary following, after the
 // Bug family of planners. OA over DTG (eq. 22-23) has equilibria: a robot pinned beside a disc
 // with its heading chattering, or circling a room's corner because each time OA turns it off a
 // wall DTG turns it back. Both show as time without progress toward the goal.
@@ -26,7 +26,7 @@
 namespace smbc::control {
 
 struct EscapeParams {
-  bool enabled = true;
+  bool enabled = false;
   double stall_time = 15.0;   // s without progress before an escape
   double progress = 0.2;      // m, what counts as progress toward the goal
   double sweep_time = 8.0;    // s, the first sweep along the boundary before the side flips (step 2)

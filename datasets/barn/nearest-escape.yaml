@@ -1,0 +1,2 @@
+# nearest.yaml and escape.yaml.
+controller: {nearest_obstacle: true, escape: true}
