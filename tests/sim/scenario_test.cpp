@@ -456,6 +456,7 @@ TEST(ScenarioErrors, ControllerLimitsAreReportedUnderTheFileKey) {
       {"{side_hysteresis: 1}", "'controller.side_hysteresis'"},
       {"{gamma_max_deg: 95}", "'controller.gamma_max_deg'"},
       {"{obstacle_min_scale: 2}", "'controller.obstacle_min_scale'"},
+      {"{escape_sweep_time: 0}", "'controller.escape_sweep_time'"},
   };
   TempDir tmp;
   for (const auto& [controller, key] : cases) {
@@ -698,6 +699,7 @@ TEST(RobotsYaml, EveryFieldReadsBackWithAwkwardNames) {
     c.nearest_obstacle = trial % 3 == 1;
     c.nearest_fade = u(0, 0.5);
     c.governor = {trial % 2 == 1, u(0, 0.1), u(0, 0.01), u(0, 0.2), u(0.1, 1.0)};
+    c.escape = {trial % 3 == 1, u(1, 30), u(0, 0.5), u(1, 20), u(0.1, 3)};
     c.dtg.k_att = u(0.1, 3);
     c.dtg.d_r = u(0, 5);
     c.dtg.d_phi = u(0, 5);
@@ -761,6 +763,11 @@ TEST(RobotsYaml, EveryFieldReadsBackWithAwkwardNames) {
     EXPECT_EQ(b.governor.inner_margin, c.governor.inner_margin);
     EXPECT_EQ(b.governor.latency, c.governor.latency);
     EXPECT_EQ(b.governor.brake_share, c.governor.brake_share);
+    EXPECT_EQ(b.escape.enabled, c.escape.enabled);
+    EXPECT_EQ(b.escape.stall_time, c.escape.stall_time);
+    EXPECT_EQ(b.escape.progress, c.escape.progress);
+    EXPECT_EQ(b.escape.sweep_time, c.escape.sweep_time);
+    EXPECT_EQ(b.escape.leave_clear, c.escape.leave_clear);
     EXPECT_EQ(b.dtg.k_att, c.dtg.k_att);
     EXPECT_EQ(b.dtg.d_r, c.dtg.d_r);
     EXPECT_EQ(b.dtg.d_phi, c.dtg.d_phi);
