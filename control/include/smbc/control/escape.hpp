@@ -52,8 +52,8 @@ bool goal_path_free(const Perception& in, double radius, double clear);
 
 class Escape final : public Behaviour {
  public:
-  // follow_range and stop_range (m, from the robot's centre): OA's d_safe and d_stop, so that the
-  // boundary is followed where OA's distance addition starts.
+  // follow_range (m): step 3's look-ahead, OA's d_safe; stop_range (m): the radius of its body-wide
+  // paths, OA's d_stop (body radius plus stop margin).
   Escape(const EscapeParams& params, double follow_range, double stop_range)
       : params_(params), follow_range_(follow_range), stop_range_(stop_range) {}
   std::string_view name() const override { return "escape"; }
