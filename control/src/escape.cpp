@@ -11,8 +11,6 @@ namespace smbc::control {
 
 namespace {
 
-bool usable(const RangeReading& r) { return r.hit && std::isfinite(r.range); }
-
 // Bearing (world frame) from the robot to the goal.
 double goal_bearing(const Perception& in) {
   const Vec2 g = in.goal - in.pose.position();
@@ -25,7 +23,7 @@ bool path_free(const Perception& in, double direction, double radius, double len
   // The hits in a frame whose +x points along `direction`: a straight line of curvature 0 there.
   const double rot = in.pose.yaw - direction;
   for (const RangeReading& r : in.ranges) {
-    if (!usable(r)) continue;
+    if (!valid_hit(r)) continue;
     const RangeReading turned{r.bearing + rot, r.range, true};
     if (arc_free_distance(hit_point(turned), 0.0, radius) < length) return false;
   }
@@ -36,7 +34,7 @@ FollowHeading follow_heading(const Perception& in, int side, double radius, doub
   // Nothing on the followed side within sense_range: the boundary is lost.
   bool seen = false;
   for (const RangeReading& r : in.ranges)
-    if (usable(r) && r.range <= sense_range && side * std::sin(r.bearing) <= 0.0) seen = true;
+    if (valid_hit(r) && r.range <= sense_range && side * std::sin(r.bearing) <= 0.0) seen = true;
   if (!seen) return {};
   // The hand rule: from 45 degrees toward the followed side, turning away from it, the first free
   // heading. Not from square to it: a robot so far from the boundary would turn in place, and keep
@@ -79,7 +77,7 @@ BehaviourOutput Escape::step(const Perception& in) {
     // Step 2, from the nearest hit, whatever its side.
     const RangeReading* nearest = nullptr;
     for (const RangeReading& r : in.ranges)
-      if (usable(r) && (!nearest || r.range < nearest->range)) nearest = &r;
+      if (valid_hit(r) && (!nearest || r.range < nearest->range)) nearest = &r;
     if (!nearest) return {};
     side_ = core::wrap_angle(goal_bearing(in) - (in.pose.yaw + nearest->bearing)) >= 0.0 ? 1 : -1;
     following_ = true;

@@ -10,7 +10,7 @@ namespace smbc::control {
 namespace {
 
 bool counts(const RangeReading& r, double ignore_beyond) {
-  return r.hit && std::isfinite(r.range) && r.range <= ignore_beyond;
+  return valid_hit(r) && r.range <= ignore_beyond;
 }
 
 }  // namespace

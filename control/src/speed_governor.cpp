@@ -50,7 +50,7 @@ double free_distance(const WheelSpeeds& w, std::span<const RangeReading> ranges,
   const double kappa = (w.right - w.left) / axle / v;               // omega / v
   double free = std::numeric_limits<double>::infinity();
   for (const RangeReading& r : ranges) {
-    if (!r.hit || !std::isfinite(r.range)) continue;
+    if (!valid_hit(r)) continue;
     // Backwards: the point mirrored (x -> -x) and the robot facing the other way; omega / v, with v
     // negative, is already the curvature in that mirrored frame.
     const Vec2 p = hit_point(r);

@@ -41,6 +41,9 @@ struct RangeReading {
   bool hit = false;      // false: nothing within the sensor's range, or the reading dropped out
 };
 
+// A ray that hit something at a finite range: the only readings hit_point and the scan's users take.
+inline bool valid_hit(const RangeReading& r) { return r.hit && std::isfinite(r.range); }
+
 // The hit point of a ray, in the robot frame.
 inline Vec2 hit_point(const RangeReading& r) { return r.range * Vec2(std::cos(r.bearing), std::sin(r.bearing)); }
 
