@@ -30,7 +30,7 @@ void non_negative(const char* name, double v) {
 ObstacleFilter obstacle_filter(const ControllerParams& params, const RobotConfig& robot, double goal_distance) {
   ObstacleFilter f;
   if (params.kind != ControllerKind::Smc) return f;  // both additions are ours: not in the print or the baseline
-  const double margin = robot.body_radius + params.oa.stop_margin;
+  const double margin = stop_distance(params.oa, robot);
   if (params.goal_mask) f.ignore_beyond = goal_distance + margin;
   if (params.nearest_obstacle) {
     f.cluster_gap = 2.0 * margin;  // a gap the robot fits through separates two obstacles
@@ -59,7 +59,7 @@ void validate(const ControllerParams& p, const RobotConfig& r) {
           "oa.side_hysteresis", "must be in [0, 1)", p.oa.side_hysteresis);
   positive("oa.d_safe", p.oa.d_safe);
   non_negative("oa.stop_margin", p.oa.stop_margin);
-  require(p.oa.d_safe > r.body_radius + p.oa.stop_margin, "oa.d_safe", "must exceed the body radius + the stop margin",
+  require(p.oa.d_safe > stop_distance(p.oa, r), "oa.d_safe", "must exceed the body radius + the stop margin",
           p.oa.d_safe);
   non_negative("oa.gamma_max", core::rad_to_deg(p.oa.gamma_max));  // reported in degrees, as files write it
   require(p.oa.gamma_max <= std::numbers::pi / 2.0, "oa.gamma_max", "must be at most 90 degrees",
@@ -119,7 +119,7 @@ Controller::Controller(const ControllerParams& params, const RobotConfig& robot)
     add_layer(std::make_unique<PotentialField>(params_.dtg.k_att));
   } else {
     if (params_.escape.enabled)
-      add_layer(std::make_unique<Escape>(params_.escape, params_.oa.d_safe, robot_.body_radius + params_.oa.stop_margin));
+      add_layer(std::make_unique<Escape>(params_.escape, params_.oa.d_safe, stop_distance(params_.oa, robot_)));
     add_layer(std::make_unique<ObstacleAvoidance>(params_.oa));
     add_layer(std::make_unique<DriveToGoal>(params_.dtg));
   }
@@ -205,7 +205,7 @@ ControlOutput Controller::compute(const ControlInput& in, const WheelSpeeds& app
 
   double v_ref = velocity_reference(params_.velocity, in.t - *t_start_, goal_distance);  // eq. 24
   if (params_.velocity.obstacle_min_scale < 1.0) {
-    const double p = proximity(per.obstacles.min_range, params_.oa.d_safe, robot_.body_radius + params_.oa.stop_margin);
+    const double p = proximity(per.obstacles.min_range, params_.oa.d_safe, stop_distance(params_.oa, robot_));
     v_ref *= 1.0 - (1.0 - params_.velocity.obstacle_min_scale) * p;
   }
   v_ref *= turn_scale(params_.velocity, core::wrap_angle(out.trace.phi_ref - in.pose.yaw));

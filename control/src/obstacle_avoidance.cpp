@@ -44,7 +44,7 @@ BehaviourOutput ObstacleAvoidance::step(const Perception& in) {
   double p = 0.0;
   double target = side_ * std::numbers::pi / 2.0;
   if (params_.distance_addition) {
-    p = proximity(obs.min_range, params_.d_safe, in.robot.body_radius + params_.stop_margin);
+    p = proximity(obs.min_range, params_.d_safe, stop_distance(params_, in.robot));
     target = side_ * (std::numbers::pi / 2.0 + params_.gamma_max * p);
   }
   // Eq. 14 with the references of step 4.

@@ -44,6 +44,11 @@ struct ObstacleAvoidanceParams {
 // Step 6's fade: 1 up to d_safe, linear to 0 at d_far; 1 everywhere when d_far is 0 (off).
 double nearness(double min_range, double d_safe, double d_far);
 
+// d_stop of step 3 (m, from the robot's centre): the body radius plus the stop margin.
+inline double stop_distance(const ObstacleAvoidanceParams& p, const RobotConfig& robot) {
+  return robot.body_radius + p.stop_margin;
+}
+
 // Step 3: how close the closest obstacle is, 0 at d_safe or beyond, 1 at d_stop or closer.
 double proximity(double min_range, double d_safe, double d_stop);
 
