@@ -16,10 +16,13 @@ namespace {
 
 constexpr double kFollow = 0.4, kStop = 0.15;
 
-// A robot at (x, y) heading `yaw`, the goal at `goal`, seeing `rays` (robot frame).
+// A robot at (x, y) heading `yaw`, the goal at `goal`, seeing `rays` (robot frame). Not copyable:
+// p.ranges views this scene's own rays.
 struct Scene {
   std::vector<RangeReading> rays;
   Perception p;
+  Scene(const Scene&) = delete;
+  Scene& operator=(const Scene&) = delete;
   Scene(double x, double y, double yaw, Vec2 goal, std::vector<RangeReading> r) : rays(std::move(r)) {
     p.dt = 0.02;
     p.pose = {x, y, yaw};
@@ -28,10 +31,6 @@ struct Scene {
     p.obstacles = obstacle_force(p.ranges, yaw, 1.0);
   }
 };
-
-}  // namespace
-
-namespace {
 
 // A straight wall along the robot's heading, `d` to its right (side +1) or left (-1), seen by rays
 // every 2 degrees up to 3 m.
@@ -136,9 +135,8 @@ TEST(Escape, StartsAfterTheStallFlipsSideByDoublingSweepsAndLeavesOnProgress) {
   through.p.t = 20.02;
   EXPECT_EQ(esc.step(through.p).claim, 0.0);
   EXPECT_EQ(esc.side(), 0);
-  Scene stuck = through;
-  stuck.p.t = 24.0;
-  EXPECT_EQ(esc.step(stuck.p).claim, 0.0);
+  through.p.t = 24.0;  // held there, 3.98 s later
+  EXPECT_EQ(esc.step(through.p).claim, 0.0);
 }
 
 TEST(Escape, ClaimsNothingWhileTheRobotProgresses) {
