@@ -88,6 +88,9 @@ void validate(const ControllerParams& p, const RobotConfig& r) {
   positive("escape.leave_clear", p.escape.leave_clear);
   non_negative("motion.d_r", p.motion.d_r);
   non_negative("motion.d_phi", p.motion.d_phi);
+  positive("ttc.horizon", p.ttc.horizon);
+  non_negative("ttc.pass_bias", core::rad_to_deg(p.ttc.pass_bias));
+  non_negative("ttc.hysteresis", core::rad_to_deg(p.ttc.hysteresis));
   positive("motion.lookahead", p.motion.lookahead);
   positive("motion.max_ref_error", p.motion.max_ref_error);
 }
@@ -106,6 +109,7 @@ ControllerParams effective(ControllerParams p) {
   if (p.kind != ControllerKind::Smc) {  // ours: not in the print or the baseline
     p.governor.enabled = false;
     p.escape.enabled = false;
+    p.ttc.enabled = false;
   }
   return p;
 }
@@ -118,6 +122,9 @@ Controller::Controller(const ControllerParams& params, const RobotConfig& robot)
   if (params_.kind == ControllerKind::PotentialField) {
     add_layer(std::make_unique<PotentialField>(params_.dtg.k_att));
   } else {
+    if (params_.ttc.enabled)
+      add_layer(std::make_unique<TimeToCollision>(params_.ttc, params_.velocity.v_max, params_.oa.d_safe,
+                                                  stop_distance(params_.oa, robot_)));
     if (params_.escape.enabled)
       add_layer(std::make_unique<Escape>(params_.escape, params_.oa.d_safe, stop_distance(params_.oa, robot_)));
     add_layer(std::make_unique<ObstacleAvoidance>(params_.oa));
@@ -183,7 +190,9 @@ ControlOutput Controller::compute(const ControlInput& in, const WheelSpeeds& app
   const Perception per{in.t, in.dt, in.pose, in.goal, robot_,
                        obstacle_force(in.ranges, in.pose.yaw, params_.k_rep,
                                       obstacle_filter(params_, robot_, goal_distance), ray_scratch_),
-                       in.ranges};
+                       in.ranges,
+                       body_velocity(applied, robot_.axle_length).v * Vec2(std::cos(in.pose.yaw), std::sin(in.pose.yaw)),
+                       in.movers};
   out.trace.f_obs = per.obstacles.force.norm();
   if (out.trace.f_obs > 0.0) out.trace.f_obs_dir = std::atan2(per.obstacles.force.y(), per.obstacles.force.x());
   if (goal_distance > 0.0) out.trace.f_atr_dir = std::atan2(to_goal.y(), to_goal.x());

@@ -173,6 +173,9 @@ constexpr std::pair<std::string_view, std::string_view> kControllerKeys[] = {
     {"escape.progress", "escape_progress"},
     {"escape.sweep_time", "escape_sweep_time"},
     {"escape.leave_clear", "escape_leave_clear"},
+    {"ttc.horizon", "ttc_horizon"},
+    {"ttc.pass_bias", "ttc_pass_bias_deg"},
+    {"ttc.hysteresis", "ttc_hysteresis_deg"},
     {"motion.d_r", "motion_d_r"},
     {"motion.d_phi", "motion_d_phi"},
     {"motion.lookahead", "lookahead"},
@@ -231,6 +234,10 @@ control::ControllerParams read_controller_params(core::MapReader& r, control::Co
   p.escape.progress = r.non_negative("escape_progress", p.escape.progress);
   p.escape.sweep_time = r.positive("escape_sweep_time", p.escape.sweep_time);
   p.escape.leave_clear = r.positive("escape_leave_clear", p.escape.leave_clear);
+  p.ttc.enabled = r.boolean("ttc", p.ttc.enabled);
+  p.ttc.horizon = r.positive("ttc_horizon", p.ttc.horizon);
+  p.ttc.pass_bias = core::deg_to_rad(r.non_negative("ttc_pass_bias_deg", core::rad_to_deg(p.ttc.pass_bias)));
+  p.ttc.hysteresis = core::deg_to_rad(r.non_negative("ttc_hysteresis_deg", core::rad_to_deg(p.ttc.hysteresis)));
   p.motion.d_r = r.non_negative("motion_d_r", p.motion.d_r);
   p.motion.d_phi = r.non_negative("motion_d_phi", p.motion.d_phi);
   p.motion.lookahead = r.positive("lookahead", p.motion.lookahead);
@@ -297,6 +304,10 @@ std::string robots_yaml(const Scenario& sc, const YAML::Node& vision) {
   num(out, "escape_progress", c.escape.progress);
   num(out, "escape_sweep_time", c.escape.sweep_time);
   num(out, "escape_leave_clear", c.escape.leave_clear);
+  out << YAML::Key << "ttc" << YAML::Value << c.ttc.enabled;
+  num(out, "ttc_horizon", c.ttc.horizon);
+  deg(out, "ttc_pass_bias_deg", c.ttc.pass_bias);
+  deg(out, "ttc_hysteresis_deg", c.ttc.hysteresis);
   num(out, "motion_d_r", c.motion.d_r);
   num(out, "motion_d_phi", c.motion.d_phi);
   num(out, "lookahead", c.motion.lookahead);

@@ -35,6 +35,20 @@ std::vector<Circle> Simulation::others(std::size_t self) const {
   return out;
 }
 
+void Simulation::fill_movers(std::size_t self) {
+  movers_.clear();
+  for (const MovingObstacle& m : scenario_.world.moving) {
+    const Aabb box = bounds(m.shape);  // around the origin: the shape's reach from its centre
+    movers_.push_back({position_at(m, t_), velocity_at(m, t_), std::max(box.min.norm(), box.max.norm())});
+  }
+  for (std::size_t j = 0; j < plants_.size(); ++j) {
+    if (j == self) continue;
+    const control::Pose2 p = plants_[j].pose();
+    movers_.push_back({p.position(), plants_[j].velocity().v * control::Vec2(std::cos(p.yaw), std::sin(p.yaw)),
+                       scenario_.robots[j].config.body_radius});
+  }
+}
+
 bool Simulation::step(const std::function<void(const TickRecord&)>& on_tick) {
   const std::size_t n = plants_.size();
   const double dt = scenario_.dt;
@@ -70,8 +84,9 @@ bool Simulation::step(const std::function<void(const TickRecord&)>& on_tick) {
         rec.trace = sourced_[i].trace;
       } else {
         ranges_ = sense(world, truth, scenario_.sensor, rngs_[i]);
+        fill_movers(i);
         const control::ControlOutput out = controllers_[i].step(
-            {t_, dt, plants_[i].measured_pose(rngs_[i]), true, scenario_.robots[i].goal, ranges_});
+            {t_, dt, plants_[i].measured_pose(rngs_[i]), true, scenario_.robots[i].goal, ranges_, std::nullopt, movers_});
         rec.command = out.wheels;
         rec.trace = out.trace;
       }

@@ -457,6 +457,8 @@ TEST(ScenarioErrors, ControllerLimitsAreReportedUnderTheFileKey) {
       {"{gamma_max_deg: 95}", "'controller.gamma_max_deg'"},
       {"{obstacle_min_scale: 2}", "'controller.obstacle_min_scale'"},
       {"{escape_sweep_time: 0}", "'controller.escape_sweep_time'"},
+      {"{ttc_horizon: 0}", "'controller.ttc_horizon'"},
+      {"{ttc_hysteresis_deg: -5}", "'controller.ttc_hysteresis_deg'"},
   };
   TempDir tmp;
   for (const auto& [controller, key] : cases) {
@@ -700,6 +702,7 @@ TEST(RobotsYaml, EveryFieldReadsBackWithAwkwardNames) {
     c.nearest_fade = u(0, 0.5);
     c.governor = {trial % 2 == 1, u(0, 0.1), u(0, 0.01), u(0, 0.2), u(0.1, 1.0)};
     c.escape = {trial % 3 == 1, u(1, 30), u(0, 0.5), u(1, 20), u(0.1, 3)};
+    c.ttc = {trial % 3 == 2, u(0.5, 10), u(0, 0.5), u(0, 0.8)};
     c.dtg.k_att = u(0.1, 3);
     c.dtg.d_r = u(0, 5);
     c.dtg.d_phi = u(0, 5);
@@ -768,6 +771,10 @@ TEST(RobotsYaml, EveryFieldReadsBackWithAwkwardNames) {
     EXPECT_EQ(b.escape.progress, c.escape.progress);
     EXPECT_EQ(b.escape.sweep_time, c.escape.sweep_time);
     EXPECT_EQ(b.escape.leave_clear, c.escape.leave_clear);
+    EXPECT_EQ(b.ttc.enabled, c.ttc.enabled);
+    EXPECT_EQ(b.ttc.horizon, c.ttc.horizon);
+    EXPECT_NEAR(b.ttc.pass_bias, c.ttc.pass_bias, 1e-14);  // written in degrees
+    EXPECT_NEAR(b.ttc.hysteresis, c.ttc.hysteresis, 1e-14);
     EXPECT_EQ(b.dtg.k_att, c.dtg.k_att);
     EXPECT_EQ(b.dtg.d_r, c.dtg.d_r);
     EXPECT_EQ(b.dtg.d_phi, c.dtg.d_phi);

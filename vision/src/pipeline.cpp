@@ -220,14 +220,24 @@ void Pipeline::control_robots(double t, double dt) {
     r.command_pose = pose.value_or(control::Pose2{});
     if (pose) {
       scan_grid_ = out_.grid;
-      for (std::size_t j = 0; j < n; ++j)
-        if (j != i && out_.robots[j].status != TrackStatus::Lost)
-          add_disc(scan_grid_, out_.robots[j].pose.position(), robots_[j].config.body_radius);
+      movers_.clear();
+      for (std::size_t j = 0; j < n; ++j) {
+        if (j == i || out_.robots[j].status == TrackStatus::Lost) continue;
+        add_disc(scan_grid_, out_.robots[j].pose.position(), robots_[j].config.body_radius);
+        // Its velocity from its last two tag observations: what the camera measured, not our command.
+        control::Vec2 velocity = control::Vec2::Zero();
+        if (seen_before_[j] && last_seen_[j]->t > seen_before_[j]->t)
+          velocity = (last_seen_[j]->pose.position() - seen_before_[j]->pose.position()) /
+                     (last_seen_[j]->t - seen_before_[j]->t);
+        movers_.push_back({out_.robots[j].pose.position(), velocity, robots_[j].config.body_radius});
+      }
       scan_grid(scan_grid_, *pose, bearings_, params_.sensor.max_range, r.scan);
     } else {
       r.scan.clear();
+      movers_.clear();
     }
-    control::ControlInput in{t_cmd, dt, r.command_pose, pose.has_value(), robots_[i].goal, r.scan, std::nullopt};
+    control::ControlInput in{t_cmd,   dt,          r.command_pose, pose.has_value(), robots_[i].goal,
+                             r.scan,  std::nullopt, movers_};
     std::optional<control::WheelSpeeds> measured;
     if (!params_.robots_follow_commands && r.observed && seen_before_[i]) {
       measured = control::wheel_speeds_between(seen_before_[i]->pose, last_seen_[i]->pose,

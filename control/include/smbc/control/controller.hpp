@@ -21,6 +21,7 @@
 #include "smbc/control/motion_controller.hpp"
 #include "smbc/control/obstacle_avoidance.hpp"
 #include "smbc/control/speed_governor.hpp"
+#include "smbc/control/time_to_collision.hpp"
 #include "smbc/control/velocity_profile.hpp"
 #include "smbc/core/names.hpp"
 
@@ -69,6 +70,9 @@ struct ControllerParams {
   // Not in the paper (smc only, off by default): boundary following out of local minima and loops
   // (escape.hpp), above OA. Off because it cost the spiral's perturbed sweeps (README).
   EscapeParams escape;
+  // Not in the paper (smc only, off by default): steering by the moving obstacles' velocities
+  // (time_to_collision.hpp), above everything else.
+  TimeToCollisionParams ttc;
   MotionControllerParams motion;
 };
 
@@ -90,6 +94,9 @@ struct ControlInput {
   // recording, whose robots never got these commands); unset: the last command, as saturated, is
   // taken as applied. The sliding-mode steps must continue from what was applied (smc.hpp).
   std::optional<WheelSpeeds> applied = std::nullopt;
+  // Moving obstacles and other robots with their velocities, for the time-to-collision layer; the
+  // others read only the ranges, in which the movers also show.
+  std::span<const MovingDisc> movers = {};
 };
 
 // What one behaviour layer did in one tick.

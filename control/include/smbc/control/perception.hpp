@@ -45,6 +45,13 @@ ObstacleForce obstacle_force(std::span<const RangeReading> ranges, double headin
 // Eq. 10.
 Vec2 attractive_force(const Vec2& position, const Vec2& goal, double k_att);
 
+// A moving obstacle, or another robot, as the time-to-collision layer sees it (world frame).
+struct MovingDisc {
+  Vec2 position = Vec2::Zero();  // m
+  Vec2 velocity = Vec2::Zero();  // m/s
+  double radius = 0.0;           // m, of a disc that contains it
+};
+
 struct Perception {
   double t = 0.0;   // s, time of the observation
   double dt = 0.0;  // s, control period
@@ -53,6 +60,8 @@ struct Perception {
   RobotConfig robot;
   ObstacleForce obstacles;
   std::span<const RangeReading> ranges;  // the scan eq. 9 was built from, for layers that need the rays
+  Vec2 velocity = Vec2::Zero();          // m/s, world frame, of the wheel speeds run over the last period
+  std::span<const MovingDisc> movers;    // moving obstacles and other robots with their velocities
 };
 
 }  // namespace smbc::control

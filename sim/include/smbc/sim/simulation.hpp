@@ -77,6 +77,9 @@ class Simulation {
 
  private:
   std::vector<Circle> others(std::size_t self) const;
+  // The moving obstacles at t_ and the other robots, with their velocities, for robot `self`: what
+  // the overhead camera sees (control::ControlInput::movers).
+  void fill_movers(std::size_t self);
 
   Scenario scenario_;
   std::vector<DiffDrive> plants_;
@@ -85,6 +88,7 @@ class Simulation {
   std::vector<std::mt19937_64> rngs_;
   SimResult result_;
   std::vector<control::RangeReading> ranges_;
+  std::vector<control::MovingDisc> movers_;
   CommandSource source_;
   std::vector<SourcedCommand> sourced_;
   double t_ = 0.0;

@@ -129,6 +129,7 @@ class Pipeline {
   std::vector<std::optional<Seen>> last_seen_, seen_before_;  // per robot, for !robots_follow_commands
   FrameOutput out_;
   core::OccupancyGrid scan_grid_;  // per robot: out_.grid plus the other robots
+  std::vector<control::MovingDisc> movers_;  // per robot: the other robots, for the ttc layer
   cv::Mat ignore_;
   long frames_ = 0;
   double last_t_ = 0.0;
