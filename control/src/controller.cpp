@@ -91,6 +91,7 @@ void validate(const ControllerParams& p, const RobotConfig& r) {
   positive("ttc.horizon", p.ttc.horizon);
   non_negative("ttc.pass_bias", core::rad_to_deg(p.ttc.pass_bias));
   non_negative("ttc.hysteresis", core::rad_to_deg(p.ttc.hysteresis));
+  non_negative("ttc.margin", p.ttc.margin);
   positive("motion.lookahead", p.motion.lookahead);
   positive("motion.max_ref_error", p.motion.max_ref_error);
 }

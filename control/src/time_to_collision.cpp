@@ -38,8 +38,8 @@ BehaviourOutput TimeToCollision::step(const Perception& in) {
   const double goal_bearing = std::atan2(to_goal.y(), to_goal.x());
   const auto at = [&](double heading) -> Vec2 { return cruise_ * Vec2(std::cos(heading), std::sin(heading)); };
   // Step 2.
-  const double risk = std::min(min_time_to_collision(in, in.velocity, stop_range_),
-                               min_time_to_collision(in, at(goal_bearing), stop_range_));
+  const double risk = std::min(min_time_to_collision(in, in.velocity, reach_),
+                               min_time_to_collision(in, at(goal_bearing), reach_));
   const double claim = std::clamp(2.0 * (1.0 - risk / params_.horizon), 0.0, 1.0);
   if (claim == 0.0) {
     side_ = 0;
@@ -55,7 +55,7 @@ BehaviourOutput TimeToCollision::step(const Perception& in) {
     const double heading = goal_bearing + off;
     if (!path_free(in, heading, stop_range_, look_ahead_)) continue;
     const int side = off < 0.0 ? -1 : off > 0.0 ? 1 : 0;
-    const double ttc = min_time_to_collision(in, at(heading), stop_range_);
+    const double ttc = min_time_to_collision(in, at(heading), reach_);
     double cost = std::abs(off) + (side > 0 ? params_.pass_bias : 0.0);  // step 4
     if (side_ != 0 && side != 0 && side != side_) cost += params_.hysteresis;
     if (ttc < params_.horizon) cost += 2.0 * std::numbers::pi * (1.0 + (params_.horizon - ttc) / params_.horizon);

@@ -176,6 +176,7 @@ constexpr std::pair<std::string_view, std::string_view> kControllerKeys[] = {
     {"ttc.horizon", "ttc_horizon"},
     {"ttc.pass_bias", "ttc_pass_bias_deg"},
     {"ttc.hysteresis", "ttc_hysteresis_deg"},
+    {"ttc.margin", "ttc_margin"},
     {"motion.d_r", "motion_d_r"},
     {"motion.d_phi", "motion_d_phi"},
     {"motion.lookahead", "lookahead"},
@@ -238,6 +239,7 @@ control::ControllerParams read_controller_params(core::MapReader& r, control::Co
   p.ttc.horizon = r.positive("ttc_horizon", p.ttc.horizon);
   p.ttc.pass_bias = core::deg_to_rad(r.non_negative("ttc_pass_bias_deg", core::rad_to_deg(p.ttc.pass_bias)));
   p.ttc.hysteresis = core::deg_to_rad(r.non_negative("ttc_hysteresis_deg", core::rad_to_deg(p.ttc.hysteresis)));
+  p.ttc.margin = r.non_negative("ttc_margin", p.ttc.margin);
   p.motion.d_r = r.non_negative("motion_d_r", p.motion.d_r);
   p.motion.d_phi = r.non_negative("motion_d_phi", p.motion.d_phi);
   p.motion.lookahead = r.positive("lookahead", p.motion.lookahead);
@@ -308,6 +310,7 @@ std::string robots_yaml(const Scenario& sc, const YAML::Node& vision) {
   num(out, "ttc_horizon", c.ttc.horizon);
   deg(out, "ttc_pass_bias_deg", c.ttc.pass_bias);
   deg(out, "ttc_hysteresis_deg", c.ttc.hysteresis);
+  num(out, "ttc_margin", c.ttc.margin);
   num(out, "motion_d_r", c.motion.d_r);
   num(out, "motion_d_phi", c.motion.d_phi);
   num(out, "lookahead", c.motion.lookahead);

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <array>
+#include <span>
 #include <atomic>
 #include <cmath>
 #include <cstdlib>
@@ -151,9 +152,11 @@ void expect_consistent(const ControlOutput& out, ControllerKind kind, double yaw
     EXPECT_EQ(t.dphi_oa, 0.0);
     EXPECT_EQ(t.dphi_dtg, 0.0);
   } else {
-    // Priority order: the escape (escape.hpp, smc only, when enabled) over OA over DTG.
-    const std::size_t oa = layers[0].name == "escape" ? 1 : 0;
-    if (oa == 1) {
+    // Priority order: time to collision and the escape (smc only, each when enabled), OA, DTG.
+    std::size_t oa = 0;
+    if (oa < layers.size() && layers[oa].name == "ttc") ++oa;
+    if (oa < layers.size() && layers[oa].name == "escape") ++oa;
+    if (oa > 0) {
       EXPECT_EQ(kind, ControllerKind::Smc);
     }
     ASSERT_EQ(layers.size(), oa + 2);
@@ -193,7 +196,9 @@ TEST(Controller, TraceListsTheLayersInPriorityOrder) {
   // A = -cos(pi - 0.5) = cos(0.5) = 0.8776 (eq. 22), B = 1 - A = 0.1224.
   const std::vector<RangeReading> one{{0.5, 0.5, true}};
   const ControlInput in{0.0, 0.02, {0.0, 0.0, 0.0}, true, {3.0, 0.0}, one};
-  Controller c({}, {});
+  ControllerParams paper_pair;  // OA over DTG alone
+  paper_pair.ttc.enabled = false;
+  Controller c(paper_pair, {});
   const ControlOutput out = c.step(in);
   ASSERT_EQ(out.trace.layers().size(), 2u);
   EXPECT_NEAR(out.trace.layers()[0].claim, std::cos(0.5), 1e-12);
@@ -202,7 +207,7 @@ TEST(Controller, TraceListsTheLayersInPriorityOrder) {
   EXPECT_NEAR(out.trace.layers()[1].weight, 1.0 - std::cos(0.5), 1e-12);
   EXPECT_NE(out.trace.layers()[0].dphi, 0.0);
   // With the escape (escape.hpp) on top: it claims nothing before the robot has stalled.
-  ControllerParams with_escape;
+  ControllerParams with_escape = paper_pair;
   with_escape.escape.enabled = true;
   const ControlOutput esc = Controller(with_escape, {}).step(in);
   ASSERT_EQ(esc.trace.layers().size(), 3u);
@@ -211,6 +216,14 @@ TEST(Controller, TraceListsTheLayersInPriorityOrder) {
   EXPECT_EQ(esc.trace.layers()[1].weight, out.trace.layers()[0].weight);
   expect_consistent(esc, ControllerKind::Smc, 0.0);
   expect_consistent(out, ControllerKind::Smc, 0.0);
+  // The default stack: time to collision (time_to_collision.hpp) on top, claiming nothing without movers.
+  const ControlOutput def = Controller({}, {}).step(in);
+  ASSERT_EQ(def.trace.layers().size(), 3u);
+  EXPECT_EQ(def.trace.layers()[0].name, "ttc");
+  EXPECT_EQ(def.trace.layers()[0].weight, 0.0);
+  EXPECT_EQ(def.trace.layers()[1].weight, out.trace.layers()[0].weight);
+  EXPECT_EQ(def.trace.phi_ref, out.trace.phi_ref);
+  expect_consistent(def, ControllerKind::Smc, 0.0);
 
   // Closed loop past a disc of radius 0.3 m, every tick, for every controller; then the goal.
   for (ControllerKind kind : {ControllerKind::Smc, ControllerKind::PaperLiteral, ControllerKind::PotentialField}) {
@@ -252,9 +265,10 @@ TEST(Controller, TraceListsTheLayersInPriorityOrder) {
 TEST(Controller, TraceOfALostPoseListsTheLayersWithZeros) {
   Controller c({}, {});
   const ControlOutput out = c.step({0.0, 0.02, {0.0, 0.0, 0.0}, false, {3.0, 0.0}, {}});
-  ASSERT_EQ(out.trace.layers().size(), 2u);
-  EXPECT_EQ(out.trace.layers()[0].name, "oa");
-  EXPECT_EQ(out.trace.layers()[1].name, "dtg");
+  ASSERT_EQ(out.trace.layers().size(), 3u);
+  EXPECT_EQ(out.trace.layers()[0].name, "ttc");
+  EXPECT_EQ(out.trace.layers()[1].name, "oa");
+  EXPECT_EQ(out.trace.layers()[2].name, "dtg");
   for (const LayerTrace& l : out.trace.layers()) EXPECT_EQ(l.weight, 0.0);
   EXPECT_EQ(out.trace.b, 0.0);
 }
@@ -277,21 +291,27 @@ TEST(Controller, StepDoesNotAllocate) {
     std::vector<RangeReading> rays(16);
     for (int i = 0; i < 16; ++i) rays[i] = {i * M_PI / 8, 0.2 + 0.03 * i, i % 3 != 0};
     ControlInput in{0.0, 0.02, {0.0, 0.0, 0.3}, true, {5.0, 1.0}, rays};
+    const std::array<MovingDisc, 1> mover{{{{1.0, 0.3}, {-0.3, 0.0}, 0.1}}};  // due in about 2 s
     std::vector<ControlOutput> kept;
     kept.reserve(400);
     const long before = g_allocations.load();
-    bool escaped = false;
+    bool escaped = false, dodged = false;
     for (int k = 0; k < 400; ++k) {
+      in.movers = k % 4 == 0 ? std::span<const MovingDisc>(mover) : std::span<const MovingDisc>();
       in.t = k * 0.4;  // 40 s between lost poses: the robot, held still, stalls and smc escapes
       in.pose.yaw = std::fmod(0.3 + 0.01 * k, 3.0);
       in.pose_valid = k % 100 != 50;                                  // a lost pose now and then
       in.goal = k % 100 == 99 ? in.pose.position() : Vec2{5.0, 1.0};  // and an arrival
       kept.push_back(c.step(in));
-      escaped |= kept.back().trace.layers()[0].name == "escape" && kept.back().trace.layers()[0].weight > 0.0;
+      for (const LayerTrace& l : kept.back().trace.layers()) {
+        escaped |= l.name == "escape" && l.weight > 0.0;
+        dodged |= l.name == "ttc" && l.weight > 0.0;
+      }
     }
     EXPECT_EQ(g_allocations.load() - before, 0) << to_string(kind) << (p.nearest_obstacle ? " + nearest" : "");
-    const std::size_t layers = kind == ControllerKind::PotentialField ? 1u : kind == ControllerKind::Smc ? 3u : 2u;
+    const std::size_t layers = kind == ControllerKind::PotentialField ? 1u : kind == ControllerKind::Smc ? 4u : 2u;
     EXPECT_EQ(kept.back().trace.layers().size(), layers);
     EXPECT_EQ(escaped, kind == ControllerKind::Smc);
+    EXPECT_EQ(dodged, kind == ControllerKind::Smc);
   }
 }

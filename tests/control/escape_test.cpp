@@ -152,7 +152,7 @@ TEST(Escape, ClaimsNothingWhileTheRobotProgresses) {
 }
 
 // Only smc stacks it, and only when enabled: escape, OA, DTG in that order.
-TEST(Escape, StackedBetweenOaAndDtgInSmcOnly) {
+TEST(Escape, StackedAboveOaInSmcOnly) {
   const RobotConfig robot;
   for (ControllerKind kind : {ControllerKind::Smc, ControllerKind::PaperLiteral}) {
     ControllerParams p;
@@ -164,8 +164,10 @@ TEST(Escape, StackedBetweenOaAndDtgInSmcOnly) {
     in.goal = {1, 0};
     const ControlOutput out = c.step(in);
     if (kind == ControllerKind::Smc) {
-      ASSERT_EQ(out.trace.layers().size(), 3u);
-      EXPECT_EQ(out.trace.layers()[0].name, "escape");
+      ASSERT_EQ(out.trace.layers().size(), 4u);
+      EXPECT_EQ(out.trace.layers()[0].name, "ttc");
+      EXPECT_EQ(out.trace.layers()[1].name, "escape");
+      EXPECT_EQ(out.trace.layers()[2].name, "oa");
     } else {
       EXPECT_EQ(out.trace.layers().size(), 2u);
     }

@@ -702,7 +702,7 @@ TEST(RobotsYaml, EveryFieldReadsBackWithAwkwardNames) {
     c.nearest_fade = u(0, 0.5);
     c.governor = {trial % 2 == 1, u(0, 0.1), u(0, 0.01), u(0, 0.2), u(0.1, 1.0)};
     c.escape = {trial % 3 == 1, u(1, 30), u(0, 0.5), u(1, 20), u(0.1, 3)};
-    c.ttc = {trial % 3 == 2, u(0.5, 10), u(0, 0.5), u(0, 0.8)};
+    c.ttc = {trial % 3 == 2, u(0.5, 10), u(0, 0.5), u(0, 0.8), u(0, 0.2)};
     c.dtg.k_att = u(0.1, 3);
     c.dtg.d_r = u(0, 5);
     c.dtg.d_phi = u(0, 5);
@@ -775,6 +775,7 @@ TEST(RobotsYaml, EveryFieldReadsBackWithAwkwardNames) {
     EXPECT_EQ(b.ttc.horizon, c.ttc.horizon);
     EXPECT_NEAR(b.ttc.pass_bias, c.ttc.pass_bias, 1e-14);  // written in degrees
     EXPECT_NEAR(b.ttc.hysteresis, c.ttc.hysteresis, 1e-14);
+    EXPECT_EQ(b.ttc.margin, c.ttc.margin);
     EXPECT_EQ(b.dtg.k_att, c.dtg.k_att);
     EXPECT_EQ(b.dtg.d_r, c.dtg.d_r);
     EXPECT_EQ(b.dtg.d_phi, c.dtg.d_phi);

@@ -74,6 +74,7 @@ TEST(Simulation, ARobotHitWhereItParkedAtItsGoalHasCollided) {
   // Robot a parks at (2, 2); robot b, blind, drives through that point.
   Scenario s = base();
   s.sensor.max_range = 1e-3;
+  s.controller.ttc.enabled = false;  // blind also to the other robot's velocity
   s.robots[0].start = {1.9, 2.0, 0.0};
   s.robots[0].goal = {2.0, 2.0};
   RobotSpec b = s.robots[0];

@@ -70,8 +70,8 @@ struct ControllerParams {
   // Not in the paper (smc only, off by default): boundary following out of local minima and loops
   // (escape.hpp), above OA. Off because it cost the spiral's perturbed sweeps (README).
   EscapeParams escape;
-  // Not in the paper (smc only, off by default): steering by the moving obstacles' velocities
-  // (time_to_collision.hpp), above everything else.
+  // Not in the paper (smc only, on by default): steering by the moving obstacles' velocities
+  // (time_to_collision.hpp), above everything else. Without movers it claims nothing.
   TimeToCollisionParams ttc;
   MotionControllerParams motion;
 };

@@ -1,4 +1,4 @@
-// Not in the paper (smc only, opt-in): time-to-collision avoidance of moving obstacles, after the
+// Not in the paper (smc only, on by default): time-to-collision avoidance of moving obstacles, after the
 // velocity-obstacle family (Fiorini and Shiller 1998). OA reads only ranges, so it steers away
 // from where a moving disc is, often along the disc's own path, and is caught from behind. This
 // layer uses the movers' velocities (Perception::movers: the simulator's moving obstacles and other
@@ -6,6 +6,8 @@
 //   1. Time to collision of two discs, relative position p and velocity v, radii summing to R:
 //      the least t >= 0 with |p + v t| <= R; +inf when never. When they already overlap: 0 while
 //      they close, +inf while they part, so that a robot within the margin can still back out.
+//      Here R is the mover's radius plus d_stop plus `margin`: the prediction is straight, and
+//      neither the robot nor the mover keeps its velocity.
 //   2. Risk: the least of two times to collision with every mover, one for the robot's present
 //      velocity and one for driving toward the goal at cruise speed (what DTG would do). The claim
 //      is 1 up to horizon / 2 and falls linearly to 0 at the horizon.
@@ -28,10 +30,11 @@
 namespace smbc::control {
 
 struct TimeToCollisionParams {
-  bool enabled = false;
+  bool enabled = true;
   double horizon = 4.0;      // s, collisions further in the future are ignored (3-6 s measured alike, README)
   double pass_bias = 0.17;   // rad (10 degrees), step 4's cost of a heading left of the goal
   double hysteresis = 0.35;  // rad (20 degrees), step 3's cost of changing side
+  double margin = 0.0;       // m, clearance kept from a mover beyond the stop distance (d_stop; README)
 };
 
 // Step 1. `radius` is the sum of the two radii (m).
@@ -47,7 +50,8 @@ class TimeToCollision final : public Behaviour {
   // clearance a heading needs on the scan, OA's d_safe; stop_range (m): body radius plus stop
   // margin, the radius of collision and of the scan paths.
   TimeToCollision(const TimeToCollisionParams& params, double cruise, double look_ahead, double stop_range)
-      : params_(params), cruise_(cruise), look_ahead_(look_ahead), stop_range_(stop_range) {}
+      : params_(params), cruise_(cruise), look_ahead_(look_ahead), stop_range_(stop_range),
+        reach_(stop_range + params.margin) {}
   std::string_view name() const override { return "ttc"; }
   BehaviourOutput step(const Perception& in) override;
   void reset() override { side_ = 0; }
@@ -55,6 +59,7 @@ class TimeToCollision final : public Behaviour {
  private:
   TimeToCollisionParams params_;
   double cruise_, look_ahead_, stop_range_;
+  double reach_;  // m, the robot's radius in step 1
   int side_ = 0;  // side of the goal direction chosen last tick: -1 right, +1 left, 0 none
 };
 
