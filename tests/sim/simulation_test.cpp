@@ -116,6 +116,31 @@ TEST(Simulation, RobotsAreObstaclesToEachOther) {
   EXPECT_LT(closest, 0.5);  // they did meet
 }
 
+// The time-to-collision layer's passing rule (control/time_to_collision.hpp, step 4), end to end: a
+// head-on pair each keeps right, so robot a (heading +x) passes below the line and b above, and the
+// layer acts while they are still far apart (OA alone dodges within its 0.4 m d_safe).
+TEST(Simulation, AHeadOnPairKeepsRightFromAfar) {
+  Scenario s = base();
+  RobotSpec b = s.robots[0];
+  b.start = {3.5, 2.0, M_PI};
+  b.goal = {0.5, 2.0};
+  s.robots.push_back(b);
+  double a_low = 0.0, b_high = 0.0, gap_at_first_turn = -1.0;
+  Simulation sim(s);
+  const SimResult r = sim.run([&](const TickRecord& rec) {
+    const double off = rec.pose.y - 2.0;
+    if (rec.robot == 0) a_low = std::min(a_low, off);
+    if (rec.robot == 1) b_high = std::max(b_high, off);
+    if (rec.robot == 0 && gap_at_first_turn < 0.0 && std::abs(off) > 0.01)
+      gap_at_first_turn = sim.robots()[1].pose().x - rec.pose.x;
+  });
+  EXPECT_TRUE(r.all_reached());
+  EXPECT_FALSE(r.any_collision());
+  EXPECT_LT(a_low, -0.1);
+  EXPECT_GT(b_high, 0.1);
+  EXPECT_GT(gap_at_first_turn, 1.0);
+}
+
 TEST(Simulation, SameSeedSameRunOtherSeedOtherRun) {
   Scenario s = base();
   s.sensor.noise_std = 0.02;
