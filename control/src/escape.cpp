@@ -23,7 +23,8 @@ bool path_free(const Perception& in, double direction, double radius, double len
   // The hits in a frame whose +x points along `direction`: a straight line of curvature 0 there.
   const double rot = in.pose.yaw - direction;
   for (const RangeReading& r : in.ranges) {
-    if (!valid_hit(r)) continue;
+    // A hit further than length + radius cannot touch the path: skipped before its trigonometry.
+    if (!valid_hit(r) || r.range > length + radius) continue;
     const RangeReading turned{r.bearing + rot, r.range, true};
     if (arc_free_distance(hit_point(turned), 0.0, radius) < length) return false;
   }

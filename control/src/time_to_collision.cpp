@@ -53,13 +53,13 @@ BehaviourOutput TimeToCollision::step(const Perception& in) {
   for (int k = 0; k < kHeadings; ++k) {
     const double off = core::wrap_angle(k * (2.0 * std::numbers::pi / kHeadings) - std::numbers::pi);
     const double heading = goal_bearing + off;
-    if (!path_free(in, heading, stop_range_, look_ahead_)) continue;
     const int side = off < 0.0 ? -1 : off > 0.0 ? 1 : 0;
     const double ttc = min_time_to_collision(in, at(heading), reach_);
     double cost = std::abs(off) + (side > 0 ? params_.pass_bias : 0.0);  // step 4
     if (side_ != 0 && side != 0 && side != side_) cost += params_.hysteresis;
     if (ttc < params_.horizon) cost += 2.0 * std::numbers::pi * (1.0 + (params_.horizon - ttc) / params_.horizon);
-    if (cost < best_cost) {
+    // The scan test last, and only for a heading that would win: it costs a pass over the rays.
+    if (cost < best_cost && path_free(in, heading, stop_range_, look_ahead_)) {
       best_cost = cost;
       best = heading;
       best_side = side;
