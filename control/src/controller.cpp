@@ -86,6 +86,7 @@ void validate(const ControllerParams& p, const RobotConfig& r) {
   non_negative("escape.progress", p.escape.progress);
   positive("escape.sweep_time", p.escape.sweep_time);
   positive("escape.leave_clear", p.escape.leave_clear);
+  non_negative("escape.return_radius", p.escape.return_radius);
   non_negative("motion.d_r", p.motion.d_r);
   non_negative("motion.d_phi", p.motion.d_phi);
   positive("ttc.horizon", p.ttc.horizon);

@@ -54,6 +54,32 @@ bool goal_path_free(const Perception& in, double radius, double clear) {
   return path_free(in, goal_bearing(in), radius, std::min(goal_distance, clear));
 }
 
+bool Escape::came_back(const Perception& in) {
+  const Vec2 p = in.pose.position();
+  if (n_ == 0 || in.t - trail_t_[(head_ + n_ - 1) % kTrail] >= kTrailPeriod) {
+    if (n_ < kTrail) {
+      ++n_;
+    } else {
+      head_ = (head_ + 1) % kTrail;
+    }
+    trail_[(head_ + n_ - 1) % kTrail] = in.pose;
+    trail_t_[(head_ + n_ - 1) % kTrail] = in.t;
+  }
+  // Newest first. Stayed: every pose since has been within the radius (pinned: its heading may
+  // chatter either way). Otherwise the robot went away and came back: on a loop if it heads the
+  // same way as then, retracing its path if not.
+  bool stayed = true;
+  for (std::size_t k = n_; k-- > 0;) {
+    const std::size_t i = (head_ + k) % kTrail;
+    const bool near = (trail_[i].position() - p).norm() <= params_.return_radius;
+    stayed = stayed && near;
+    if (in.t - trail_t_[i] < params_.stall_time) continue;
+    if (stayed || (near && std::abs(core::wrap_angle(trail_[i].yaw - in.pose.yaw)) < std::numbers::pi / 2.0))
+      return true;
+  }
+  return false;
+}
+
 BehaviourOutput Escape::step(const Perception& in) {
   const double d = (in.goal - in.pose.position()).norm();
   if (!started_ || d < best_ - params_.progress) {  // step 1
@@ -74,7 +100,8 @@ BehaviourOutput Escape::step(const Perception& in) {
       sweep_ *= 2.0;
     }
   } else {
-    if (in.t - t_best_ < params_.stall_time) return {};
+    const bool back = params_.return_radius <= 0.0 || came_back(in);
+    if (in.t - t_best_ < params_.stall_time || !back) return {};
     // Step 2, from the nearest hit, whatever its side.
     const RangeReading* nearest = nullptr;
     for (const RangeReading& r : in.ranges)

@@ -198,6 +198,7 @@ TEST(Controller, TraceListsTheLayersInPriorityOrder) {
   const ControlInput in{0.0, 0.02, {0.0, 0.0, 0.0}, true, {3.0, 0.0}, one};
   ControllerParams paper_pair;  // OA over DTG alone
   paper_pair.ttc.enabled = false;
+  paper_pair.escape.enabled = false;
   Controller c(paper_pair, {});
   const ControlOutput out = c.step(in);
   ASSERT_EQ(out.trace.layers().size(), 2u);
@@ -216,12 +217,14 @@ TEST(Controller, TraceListsTheLayersInPriorityOrder) {
   EXPECT_EQ(esc.trace.layers()[1].weight, out.trace.layers()[0].weight);
   expect_consistent(esc, ControllerKind::Smc, 0.0);
   expect_consistent(out, ControllerKind::Smc, 0.0);
-  // The default stack: time to collision (time_to_collision.hpp) on top, claiming nothing without movers.
+  // The default stack: time to collision (time_to_collision.hpp) on top, claiming nothing without
+  // movers, then the escape, claiming nothing before a stall.
   const ControlOutput def = Controller({}, {}).step(in);
-  ASSERT_EQ(def.trace.layers().size(), 3u);
+  ASSERT_EQ(def.trace.layers().size(), 4u);
   EXPECT_EQ(def.trace.layers()[0].name, "ttc");
-  EXPECT_EQ(def.trace.layers()[0].weight, 0.0);
-  EXPECT_EQ(def.trace.layers()[1].weight, out.trace.layers()[0].weight);
+  EXPECT_EQ(def.trace.layers()[1].name, "escape");
+  EXPECT_EQ(def.trace.layers()[0].weight + def.trace.layers()[1].weight, 0.0);
+  EXPECT_EQ(def.trace.layers()[2].weight, out.trace.layers()[0].weight);
   EXPECT_EQ(def.trace.phi_ref, out.trace.phi_ref);
   expect_consistent(def, ControllerKind::Smc, 0.0);
 
@@ -265,10 +268,11 @@ TEST(Controller, TraceListsTheLayersInPriorityOrder) {
 TEST(Controller, TraceOfALostPoseListsTheLayersWithZeros) {
   Controller c({}, {});
   const ControlOutput out = c.step({0.0, 0.02, {0.0, 0.0, 0.0}, false, {3.0, 0.0}, {}});
-  ASSERT_EQ(out.trace.layers().size(), 3u);
+  ASSERT_EQ(out.trace.layers().size(), 4u);
   EXPECT_EQ(out.trace.layers()[0].name, "ttc");
-  EXPECT_EQ(out.trace.layers()[1].name, "oa");
-  EXPECT_EQ(out.trace.layers()[2].name, "dtg");
+  EXPECT_EQ(out.trace.layers()[1].name, "escape");
+  EXPECT_EQ(out.trace.layers()[2].name, "oa");
+  EXPECT_EQ(out.trace.layers()[3].name, "dtg");
   for (const LayerTrace& l : out.trace.layers()) EXPECT_EQ(l.weight, 0.0);
   EXPECT_EQ(out.trace.b, 0.0);
 }

@@ -152,6 +152,50 @@ TEST(Escape, ClaimsNothingWhileTheRobotProgresses) {
 }
 
 // Only smc stacks it, and only when enabled: escape, OA, DTG in that order.
+// Step 1's return test, on robots that make no progress toward a goal far behind a wall: one held
+// still (pinned) and one on a loop start to follow; one that drives down a corridor and back, and
+// one on a long straight detour, do not.
+TEST(Escape, StartsOnlyOnceTheRobotHasComeBackTheSameWay) {
+  EscapeParams params;  // stall 15 s, return radius 0.25 m
+  ASSERT_GT(params.return_radius, 0.0);
+  // Walls on both sides, so that either side has a boundary to follow.
+  const std::vector<RangeReading> wall{{std::numbers::pi / 2.0, 0.3, true}, {-std::numbers::pi / 2.0, 0.3, true}};
+  const Vec2 goal{0.0, 50.0};  // 50 m away: any of these paths keeps about the same distance
+  // The time (s) the escape first claims for a robot at pose(t) over 60 s; -1: never.
+  auto first_claim = [&](auto pose) {
+    Escape esc(params, kFollow, kStop);
+    for (int k = 0; k <= 3000; ++k) {
+      const double t = 0.02 * k;
+      const Pose2 q = pose(t);
+      Scene s(q.x, q.y, q.yaw, goal, wall);
+      s.p.t = t;
+      if (esc.step(s.p).claim > 0.0) return t;
+    }
+    return -1.0;
+  };
+  // Pinned, its heading chattering: claimed at the stall.
+  EXPECT_NEAR(first_claim([](double t) { return Pose2{0.0, 0.0, std::fmod(t, 0.4) < 0.2 ? 0.5 : -2.5}; }), 15.0, 0.021);
+  // A loop of radius 1 m once every 12 s (not within 0.25 m of itself sooner): claimed at the first
+  // return the same way after the stall, 24 s (its passes at 12 s come sooner than stall_time).
+  const double w = 2.0 * std::numbers::pi / 12.0;
+  const double loop = first_claim([&](double t) {
+    return Pose2{std::cos(w * t) - 1.0, std::sin(w * t), w * t + std::numbers::pi / 2.0};
+  });
+  EXPECT_GT(loop, 15.0);
+  EXPECT_LT(loop, 24.6);
+  // Down a 4 m corridor (at 0.3 m/s, 13.3 s) and back past the start the other way: no claim.
+  EXPECT_EQ(first_claim([](double t) {
+              const double s = 0.3 * t, x = s < 4.0 ? s : 8.0 - s;
+              return Pose2{x, 0.0, s < 4.0 ? 0.0 : std::numbers::pi};
+            }),
+            -1.0);
+  // A straight detour across the goal's line of sight: no progress, no return.
+  EXPECT_EQ(first_claim([](double t) { return Pose2{0.3 * t - 9.0, 0.0, 0.0}; }), -1.0);
+  // Without the return test (return_radius 0) no progress alone starts it: the detour is claimed.
+  params.return_radius = 0.0;
+  EXPECT_GT(first_claim([](double t) { return Pose2{0.3 * t - 9.0, 0.0, 0.0}; }), 0.0);
+}
+
 TEST(Escape, StackedAboveOaInSmcOnly) {
   const RobotConfig robot;
   for (ControllerKind kind : {ControllerKind::Smc, ControllerKind::PaperLiteral}) {

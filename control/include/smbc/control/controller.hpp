@@ -67,8 +67,8 @@ struct ControllerParams {
   // Not in the paper (smc only, on by default): the wheel command's forward speed capped
   // by the free distance along its arc (speed_governor.hpp).
   SpeedGovernorParams governor;
-  // Not in the paper (smc only, off by default): boundary following out of local minima and loops
-  // (escape.hpp), above OA. Off because it cost the spiral's perturbed sweeps (README).
+  // Not in the paper (smc only, on by default): boundary following out of local minima and loops
+  // (escape.hpp), above OA.
   EscapeParams escape;
   // Not in the paper (smc only, on by default): steering by the moving obstacles' velocities
   // (time_to_collision.hpp), above everything else. Without movers it claims nothing.

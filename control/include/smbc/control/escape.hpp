@@ -1,9 +1,15 @@
-// Not in the paper (smc only, opt-in): a local-minimum and loop escape by boundary following, after the
+// Not in the paper (smc only, on by default): a local-minimum and loop escape by boundary following, after the
 // Bug family of planners. OA over DTG (eq. 22-23) has equilibria: a robot pinned beside a disc
 // with its heading chattering, or circling a room's corner because each time OA turns it off a
 // wall DTG turns it back. Both show as time without progress toward the goal.
 //   1. Progress: the best goal distance so far. Once it has not improved by `progress` for
-//      `stall_time`, with an obstacle in sight, the layer starts to follow the boundary.
+//      `stall_time`, with an obstacle in sight, the layer starts to follow the boundary. With a
+//      positive `return_radius`, only if the robot is also back within that radius of where it was
+//      stall_time or more ago (a trail of poses every 0.5 s over the last 64 s): pinned (within
+//      it ever since), or on a loop (away and back, heading within 90 degrees of the way it headed
+//      then). A robot on a long detour that
+//      turns away from the goal (a spiral's corridor) makes no progress either, but does not come
+//      back; one that retraces a dead-end corridor comes back the other way.
 //   2. Side: first the side that turns toward the goal (OA's dead-ahead rule). A wall's door may
 //      lie either way, so the side flips after sweep_time, then after twice as long, and so on: a
 //      doubling search, which finds an opening at distance x along the boundary having driven at
@@ -21,16 +27,20 @@
 // The speed governor (speed_governor.hpp) still caps the forward speed by the free distance.
 #pragma once
 
+#include <array>
+#include <cstddef>
+
 #include "smbc/control/behaviour.hpp"
 
 namespace smbc::control {
 
 struct EscapeParams {
-  bool enabled = false;
+  bool enabled = true;
   double stall_time = 15.0;   // s without progress before an escape
   double progress = 0.2;      // m, what counts as progress toward the goal
   double sweep_time = 8.0;    // s, the first sweep along the boundary before the side flips (step 2)
   double leave_clear = 1.0;   // m, step 4's free path toward the goal
+  double return_radius = 0.25; // m, step 1's test of having come back; 0: off (no progress alone)
 };
 
 // A disc of radius `radius` driven straight along `direction` (world frame, rad) meets no hit of the
@@ -70,6 +80,15 @@ class Escape final : public Behaviour {
   int side_ = 0;
   double d_enter_ = 0.0;              // goal distance where the escape began (step 4)
   double t_flip_ = 0.0, sweep_ = 0.0; // when the current sweep began, and its length (step 2)
+  // Step 1's trail: a ring of positions and their times, the newest at trail_[(head_ + n_ - 1) % size].
+  static constexpr std::size_t kTrail = 128;
+  static constexpr double kTrailPeriod = 0.5;  // s
+  std::array<Pose2, kTrail> trail_{};
+  std::array<double, kTrail> trail_t_{};
+  std::size_t head_ = 0, n_ = 0;
+  // Step 1: records the pose on the trail every kTrailPeriod; true when it lies within
+  // return_radius of a pose of the trail at least stall_time old, and heads the same way.
+  bool came_back(const Perception& in);
 };
 
 }  // namespace smbc::control

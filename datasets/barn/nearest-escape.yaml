@@ -1,2 +1,0 @@
-# nearest.yaml and escape.yaml.
-controller: {nearest_obstacle: true, escape: true}
