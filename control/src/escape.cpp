@@ -4,7 +4,6 @@
 #include <cmath>
 #include <numbers>
 
-#include "smbc/control/speed_governor.hpp"
 #include "smbc/core/angle.hpp"
 
 namespace smbc::control {
@@ -18,18 +17,6 @@ double goal_bearing(const Perception& in) {
 }
 
 }  // namespace
-
-bool path_free(const Perception& in, double direction, double radius, double length) {
-  // The hits in a frame whose +x points along `direction`: a straight line of curvature 0 there.
-  const double rot = in.pose.yaw - direction;
-  for (const RangeReading& r : in.ranges) {
-    // A hit further than length + radius cannot touch the path: skipped before its trigonometry.
-    if (!valid_hit(r) || r.range > length + radius) continue;
-    const RangeReading turned{r.bearing + rot, r.range, true};
-    if (arc_free_distance(hit_point(turned), 0.0, radius) < length) return false;
-  }
-  return true;
-}
 
 FollowHeading follow_heading(const Perception& in, int side, double radius, double look_ahead, double sense_range) {
   // Nothing on the followed side within sense_range: the boundary is lost.

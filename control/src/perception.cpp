@@ -5,6 +5,8 @@
 #include <limits>
 #include <vector>
 
+#include "smbc/control/speed_governor.hpp"
+
 namespace smbc::control {
 
 namespace {
@@ -76,6 +78,18 @@ ObstacleForce obstacle_force(std::span<const RangeReading> ranges, double headin
 Vec2 attractive_force(const Vec2& position, const Vec2& goal, double k_att) {
   const Vec2 to_goal = goal - position;
   return k_att * to_goal.norm() * to_goal;  // k_att * d^2 * r_hat
+}
+
+bool path_free(const Perception& in, double direction, double radius, double length) {
+  // The hits in a frame whose +x points along `direction`: a straight line of curvature 0 there.
+  const double rot = in.pose.yaw - direction;
+  for (const RangeReading& r : in.ranges) {
+    // A hit further than length + radius cannot touch the path: skipped before its trigonometry.
+    if (!valid_hit(r) || r.range > length + radius) continue;
+    const RangeReading turned{r.bearing + rot, r.range, true};
+    if (arc_free_distance(hit_point(turned), 0.0, radius) < length) return false;
+  }
+  return true;
 }
 
 }  // namespace smbc::control

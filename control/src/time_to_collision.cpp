@@ -4,7 +4,6 @@
 #include <cmath>
 #include <numbers>
 
-#include "smbc/control/escape.hpp"
 #include "smbc/core/angle.hpp"
 
 namespace smbc::control {

@@ -43,10 +43,6 @@ struct EscapeParams {
   double return_radius = 0.25; // m, step 1's test of having come back; 0: off (no progress alone)
 };
 
-// A disc of radius `radius` driven straight along `direction` (world frame, rad) meets no hit of the
-// scan within `length`.
-bool path_free(const Perception& in, double direction, double radius, double length);
-
 // Step 3 as a free function: the heading (world frame, rad) that follows the boundary on side
 // `side` (+1: the boundary on the robot's right, -1: on its left) for a disc of `radius` looking
 // `look_ahead` along each heading; not found when nothing on that side is within `sense_range`

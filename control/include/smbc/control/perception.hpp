@@ -64,4 +64,9 @@ struct Perception {
   std::span<const MovingDisc> movers;    // moving obstacles and other robots with their velocities
 };
 
+// A disc of radius `radius` driven straight along `direction` (world frame, rad) meets no hit of the
+// scan within `length`. The scan query of the layers that pick a heading (escape.hpp,
+// time_to_collision.hpp).
+bool path_free(const Perception& in, double direction, double radius, double length);
+
 }  // namespace smbc::control
