@@ -87,6 +87,8 @@ void validate(const ControllerParams& p, const RobotConfig& r) {
   positive("escape.sweep_time", p.escape.sweep_time);
   positive("escape.leave_clear", p.escape.leave_clear);
   non_negative("escape.return_radius", p.escape.return_radius);
+  require(p.escape.return_radius == 0.0 || p.escape.stall_time < Escape::kTrailSpan, "escape.stall_time",
+          "must be shorter than the escape's 64 s trail while escape_return_radius is positive", p.escape.stall_time);
   non_negative("motion.d_r", p.motion.d_r);
   non_negative("motion.d_phi", p.motion.d_phi);
   positive("ttc.horizon", p.ttc.horizon);

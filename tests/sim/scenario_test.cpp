@@ -458,6 +458,7 @@ TEST(ScenarioErrors, ControllerLimitsAreReportedUnderTheFileKey) {
       {"{obstacle_min_scale: 2}", "'controller.obstacle_min_scale'"},
       {"{escape_sweep_time: 0}", "'controller.escape_sweep_time'"},
       {"{ttc_horizon: 0}", "'controller.ttc_horizon'"},
+      {"{escape_stall_time: 70}", "'controller.escape_stall_time'"},  // beyond the return test's 64 s trail
       {"{ttc_hysteresis_deg: -5}", "'controller.ttc_hysteresis_deg'"},
   };
   TempDir tmp;

@@ -5,11 +5,11 @@
 //   1. Progress: the best goal distance so far. Once it has not improved by `progress` for
 //      `stall_time`, with an obstacle in sight, the layer starts to follow the boundary. With a
 //      positive `return_radius`, only if the robot is also back within that radius of where it was
-//      stall_time or more ago (a trail of poses every 0.5 s over the last 64 s): pinned (within
-//      it ever since), or on a loop (away and back, heading within 90 degrees of the way it headed
-//      then). A robot on a long detour that
-//      turns away from the goal (a spiral's corridor) makes no progress either, but does not come
-//      back; one that retraces a dead-end corridor comes back the other way.
+//      stall_time or more ago (a trail of poses every 0.5 s over the last 64 s): pinned (within it
+//      ever since), or on a loop (away and back, heading within 90 degrees of the way it headed
+//      then). A robot on a long detour that turns away from the goal (a spiral's corridor) makes no
+//      progress either, but does not come back; one that retraces a dead-end corridor comes back
+//      the other way.
 //   2. Side: first the side that turns toward the goal (OA's dead-ahead rule). A wall's door may
 //      lie either way, so the side flips after sweep_time, then after twice as long, and so on: a
 //      doubling search, which finds an opening at distance x along the boundary having driven at
@@ -40,7 +40,9 @@ struct EscapeParams {
   double progress = 0.2;      // m, what counts as progress toward the goal
   double sweep_time = 8.0;    // s, the first sweep along the boundary before the side flips (step 2)
   double leave_clear = 1.0;   // m, step 4's free path toward the goal
-  double return_radius = 0.25; // m, step 1's test of having come back; 0: off (no progress alone)
+  // m, step 1's test of having come back; 0: off (no progress alone). With it, stall_time must be
+  // shorter than the trail (Escape::kTrailSpan).
+  double return_radius = 0.25;
 };
 
 // Step 3 as a free function: the heading (world frame, rad) that follows the boundary on side
@@ -67,6 +69,11 @@ class Escape final : public Behaviour {
   void reset() override { *this = Escape(params_, follow_range_, stop_range_); }
   int side() const { return following_ ? side_ : 0; }  // 0: not following
 
+  // Step 1's trail: a pose every kTrailPeriod, kTrail of them.
+  static constexpr std::size_t kTrail = 128;
+  static constexpr double kTrailPeriod = 0.5;                // s
+  static constexpr double kTrailSpan = kTrail * kTrailPeriod;  // s
+
  private:
   EscapeParams params_;
   double follow_range_, stop_range_;
@@ -76,14 +83,12 @@ class Escape final : public Behaviour {
   int side_ = 0;
   double d_enter_ = 0.0;              // goal distance where the escape began (step 4)
   double t_flip_ = 0.0, sweep_ = 0.0; // when the current sweep began, and its length (step 2)
-  // Step 1's trail: a ring of positions and their times, the newest at trail_[(head_ + n_ - 1) % size].
-  static constexpr std::size_t kTrail = 128;
-  static constexpr double kTrailPeriod = 0.5;  // s
+  // Step 1's trail as a ring of poses and their times, the newest at trail_[(head_ + n_ - 1) % kTrail].
   std::array<Pose2, kTrail> trail_{};
   std::array<double, kTrail> trail_t_{};
   std::size_t head_ = 0, n_ = 0;
-  // Step 1: records the pose on the trail every kTrailPeriod; true when it lies within
-  // return_radius of a pose of the trail at least stall_time old, and heads the same way.
+  // Step 1: records the pose on the trail every kTrailPeriod; true when the robot has come back
+  // (pinned or on a loop) to a pose of the trail at least stall_time old.
   bool came_back(const Perception& in);
 };
 
