@@ -23,6 +23,11 @@ Simulation::Simulation(const Scenario& scenario) : scenario_(scenario) {
     controllers_.emplace_back(scenario.controller, r.config);
     rngs_.emplace_back(seeds[i]);
   }
+  for (const MovingObstacle& m : scenario.world.moving) {
+    // The shape is defined around the origin: its farthest bounding-box corner bounds its reach.
+    const Aabb box = bounds(m.shape);
+    mover_reach_.push_back(std::hypot(std::max(-box.min.x(), box.max.x()), std::max(-box.min.y(), box.max.y())));
+  }
   done_.assign(plants_.size(), false);
   result_.robots.resize(plants_.size());
   for (auto& r : result_.robots) r.min_clearance_m = std::numeric_limits<double>::infinity();
@@ -37,9 +42,9 @@ std::vector<Circle> Simulation::others(std::size_t self) const {
 
 void Simulation::fill_movers(std::size_t self) {
   movers_.clear();
-  for (const MovingObstacle& m : scenario_.world.moving) {
-    const Aabb box = bounds(m.shape);  // around the origin: the shape's reach from its centre
-    movers_.push_back({position_at(m, t_), velocity_at(m, t_), std::max(box.min.norm(), box.max.norm())});
+  for (std::size_t k = 0; k < scenario_.world.moving.size(); ++k) {
+    const MovingObstacle& m = scenario_.world.moving[k];
+    movers_.push_back({position_at(m, t_), velocity_at(m, t_), mover_reach_[k]});
   }
   for (std::size_t j = 0; j < plants_.size(); ++j) {
     if (j == self) continue;

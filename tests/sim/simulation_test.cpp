@@ -19,6 +19,16 @@ Scenario base() {
   return s;
 }
 
+// base() and a second robot swapping places with the first along the same line.
+Scenario head_on_pair() {
+  Scenario s = base();
+  RobotSpec b = s.robots[0];
+  b.start = {3.5, 2.0, M_PI};
+  b.goal = {0.5, 2.0};
+  s.robots.push_back(b);
+  return s;
+}
+
 }  // namespace
 
 TEST(Simulation, FreeRunArrivesAlongTheStraightLine) {
@@ -102,11 +112,7 @@ TEST(Simulation, TheRunNeverEndsAfterItsDuration) {
 
 TEST(Simulation, RobotsAreObstaclesToEachOther) {
   // Two robots swap places along one line: each must see the other and pass it.
-  Scenario s = base();
-  RobotSpec b = s.robots[0];
-  b.start = {3.5, 2.0, M_PI};
-  b.goal = {0.5, 2.0};
-  s.robots.push_back(b);
+  const Scenario s = head_on_pair();
   double closest = 1e9;
   Simulation sim(s);
   const SimResult r = sim.run([&](const TickRecord& rec) { closest = std::min(closest, rec.clearance); });
@@ -120,11 +126,7 @@ TEST(Simulation, RobotsAreObstaclesToEachOther) {
 // head-on pair each keeps right, so robot a (heading +x) passes below the line and b above, and the
 // layer acts while they are still far apart (OA alone dodges within its 0.4 m d_safe).
 TEST(Simulation, AHeadOnPairKeepsRightFromAfar) {
-  Scenario s = base();
-  RobotSpec b = s.robots[0];
-  b.start = {3.5, 2.0, M_PI};
-  b.goal = {0.5, 2.0};
-  s.robots.push_back(b);
+  const Scenario s = head_on_pair();
   double a_low = 0.0, b_high = 0.0, gap_at_first_turn = -1.0;
   Simulation sim(s);
   const SimResult r = sim.run([&](const TickRecord& rec) {

@@ -89,6 +89,7 @@ class Simulation {
   SimResult result_;
   std::vector<control::RangeReading> ranges_;
   std::vector<control::MovingDisc> movers_;
+  std::vector<double> mover_reach_;  // per moving obstacle: radius of a disc about its centre that holds it
   CommandSource source_;
   std::vector<SourcedCommand> sourced_;
   double t_ = 0.0;
