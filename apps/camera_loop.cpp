@@ -163,7 +163,7 @@ void CameraLoop::process_frame(const sim::Simulation& sim, double tf, const cv::
       }
     const sim::WorldSnapshot world(sc_.world, t, others);
     const auto exact = sim::sense(world, truth[i], exact_sensor, unused_rng);
-    vision::scan_grid(grid, truth[i], bearings_, sc_.sensor.max_range, scan);
+    vision::scan_grid(grid, pipeline_.params().walls, truth[i], bearings_, sc_.sensor.max_range, scan);
     for (std::size_t b = 0; b < scan.size(); ++b)
       if (exact[b].hit || scan[b].hit)
         range_errors_.push_back(std::abs((exact[b].hit ? exact[b].range : sc_.sensor.max_range) -

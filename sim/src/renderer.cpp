@@ -1,5 +1,6 @@
 #include "smbc/sim/renderer.hpp"
 #include "smbc/core/input_error.hpp"
+#include "smbc/core/polygon.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -17,6 +18,11 @@ namespace {
 
 constexpr int kShift = 4;  // fillPoly sub-pixel bits: 1/16 px
 constexpr double kOne = 1 << kShift;
+// canvas px: cv::fillPoly with LINE_AA draws a polygon as if each edge lay this much farther out
+// (measured on OpenCV 4.6: a 10 px wide band comes out with 11.4 px of coverage at every sub-pixel
+// phase). Polygons are drawn this much inside their outline, so that obstacles, bodies and tags'
+// quiet squares have their true size in the image.
+constexpr double kAntialiasGrowth = 0.70;
 constexpr double kGainOne = 160.0;  // 8-bit gain that means 1
 constexpr int kNoiseMargin = 97;     // noise pool border: offsets per frame in [0, 97)^2
 
@@ -26,13 +32,7 @@ cv::Scalar scalar(const Bgr& c, double gain = 1.0) {
 
 // Counter-clockwise outline on the floor.
 std::vector<Vector2d> ccw(std::vector<Vector2d> pts) {
-  double area = 0.0;
-  for (std::size_t i = 0; i < pts.size(); ++i) {
-    const auto& a = pts[i];
-    const auto& b = pts[(i + 1) % pts.size()];
-    area += a.x() * b.y() - b.x() * a.y();
-  }
-  if (area < 0.0) std::reverse(pts.begin(), pts.end());
+  if (core::signed_area2(pts) < 0.0) std::reverse(pts.begin(), pts.end());
   return pts;
 }
 
@@ -200,13 +200,21 @@ struct Renderer::Canvas {
   }
 
   void fill(const std::vector<Vector3d>& pts, const cv::Scalar& colour) const {
-    std::vector<cv::Point> poly;
-    poly.reserve(pts.size());
+    std::vector<Vector2d> outline;
+    outline.reserve(pts.size());
     for (const auto& p : pts) {
       const auto c = at(p);
       if (!c) return;
-      poly.emplace_back(static_cast<int>(std::lround(c->x * kOne)), static_cast<int>(std::lround(c->y * kOne)));
+      outline.emplace_back(c->x, c->y);
     }
+    const std::vector<Vector2d> inside = core::offset_polygon(outline, -kAntialiasGrowth);
+    // Narrower than the growth (a side seen edge-on): the offset turns inside out; its coverage is
+    // below a pixel's, so it is left out rather than drawn inverted.
+    if (inside.size() < 3 || core::signed_area2(inside) * core::signed_area2(outline) <= 0.0) return;
+    std::vector<cv::Point> poly;
+    poly.reserve(inside.size());
+    for (const Vector2d& c : inside)
+      poly.emplace_back(static_cast<int>(std::lround(c.x() * kOne)), static_cast<int>(std::lround(c.y() * kOne)));
     cv::fillPoly(img, std::vector<std::vector<cv::Point>>{poly}, colour, cv::LINE_AA, kShift);
   }
 

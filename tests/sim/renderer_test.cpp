@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "smbc/calibration/tag_family.hpp"
+#include "smbc/core/polygon.hpp"
 #include "smbc/calibration/tag_detector.hpp"
 
 namespace smbc::sim {
@@ -264,6 +265,32 @@ TEST(RendererGeometry, ObstacleTopIsRedAndFarFloorIsFloorColour) {
   const auto body = pixel_at(img, cam, Vector3d(1.3 + 0.0, 1.3 + 0.085, robots[0].look.height));
   ASSERT_TRUE(body);
   EXPECT_LE(max_channel_diff(*body, robots[0].look.colour), 2.0) << *body;
+}
+
+TEST(RendererGeometry, APolygonCoversItsTrueAreaAndNoMore) {
+  // A box 1 mm high (no side shows) under a straight-down camera: summed over the image, each
+  // pixel's share of red (from its blue channel, between the floor's and the box's) is the area of
+  // its projected top within 0.4 %. cv::fillPoly's anti-aliasing alone would draw every edge 0.7
+  // canvas px (0.35 px) out: 1.5 % too much for this 117 x 78 px box.
+  const auto cam = overhead();
+  const RenderParams p = clean();
+  const Renderer r(cam, p);
+  World w = empty_world();
+  const ObstacleLook flat{0.001, {40, 40, 200}};
+  for (const double yaw : {0.0, 0.4}) {
+    w.obstacles = {Box{Vector2d(0.93, 1.04), Vector2d(0.3, 0.2), yaw}};
+    w.obstacle_looks = {flat};
+    const cv::Mat img = r.render(w, 0.0, {}, 0);
+    double covered = 0.0;
+    for (int y = 0; y < img.rows; ++y)
+      for (int x = 0; x < img.cols; ++x)
+        covered += (p.floor_colour[0] - img.at<cv::Vec3b>(y, x)[0]) / (p.floor_colour[0] - flat.colour[0]);
+    std::vector<Vector2d> px;
+    for (const Vector2d& c : outline(std::get<Box>(w.obstacles[0])))
+      px.push_back(*cam.project(Vector3d(c.x(), c.y(), flat.height)));
+    const double area = 0.5 * std::abs(core::signed_area2(px));
+    EXPECT_NEAR(covered / area, 1.0, 0.004) << "yaw " << yaw << ": " << covered << " px for " << area;
+  }
 }
 
 TEST(RendererGeometry, TagCornerRegionsAreBlackInsideAndWhiteOutside) {

@@ -528,19 +528,25 @@ TEST(Obstacles, GridMarksTheBoxCellsAndNoneFartherThanOneCell) {
   EXPECT_LE(occupied, inside + 150);
 }
 
-TEST(Obstacles, GridPartlyCoveredCellsAreOccupied) {
-  // The triangle x >= 0.05, y >= 0.05, x + y <= 0.32 on 0.1 m cells: cell (c, r) meets it when
-  // its lower-left corner has 0.1 c + 0.1 r < 0.32, i.e. every cell of the 3 x 3 block but (2, 2).
-  // Cells (2, 1) and (1, 2) hold only a 2 cm x 2 cm corner of it (2 % of the cell), and their
-  // centres, (0.25, 0.15) and (0.15, 0.25), lie outside it: filling alone would miss them.
+TEST(Obstacles, GridCellsAreOccupiedWhenTheirCentreIsInside) {
+  // The triangle x >= 0.04, y >= 0.04, x + y <= 0.32 on 0.1 m cells: the centre of cell (c, r),
+  // (0.1 c + 0.05, 0.1 r + 0.05), is inside it when c + r <= 2. Cells (2, 1) and (1, 2) hold a
+  // corner of it (their lower-left corners have x + y = 0.3) but not their centres: an unbiased
+  // grid leaves them free, as it leaves the cells of the outline's other side occupied.
   ObstacleBlob blob;
-  blob.outline_floor = {{0.05, 0.05}, {0.27, 0.05}, {0.05, 0.27}};
+  blob.outline_floor = {{0.04, 0.04}, {0.28, 0.04}, {0.04, 0.28}};
   const core::OccupancyGrid grid = obstacle_grid({blob}, GridParams{0.1, 0.0, 0.0, 0.5, 0.5});
   ASSERT_EQ(grid.width, 5);
   ASSERT_EQ(grid.height, 5);
   for (int r = 0; r < 5; ++r)
-    for (int c = 0; c < 5; ++c)
-      EXPECT_EQ(grid.occupied(c, r), c <= 2 && r <= 2 && c + r < 4) << "cell " << c << ", " << r;
+    for (int c = 0; c < 5; ++c) EXPECT_EQ(grid.occupied(c, r), c + r <= 2) << "cell " << c << ", " << r;
+  // Either winding, and a concave outline (an L: its notch's centres stay free).
+  blob.outline_floor = {{0.04, 0.28}, {0.28, 0.04}, {0.04, 0.04}};
+  EXPECT_EQ(obstacle_grid({blob}, GridParams{0.1, 0.0, 0.0, 0.5, 0.5}).cells, grid.cells);
+  blob.outline_floor = {{0.02, 0.02}, {0.48, 0.02}, {0.48, 0.18}, {0.18, 0.18}, {0.18, 0.48}, {0.02, 0.48}};
+  const core::OccupancyGrid l = obstacle_grid({blob}, GridParams{0.1, 0.0, 0.0, 0.5, 0.5});
+  for (int r = 0; r < 5; ++r)
+    for (int c = 0; c < 5; ++c) EXPECT_EQ(l.occupied(c, r), c <= 1 || r <= 1) << "cell " << c << ", " << r;
 }
 
 TEST(Obstacles, GridCoversTheGridParamsExtent) {
@@ -563,41 +569,34 @@ TEST(Obstacles, GridCoversTheGridParamsExtent) {
     for (int c = 0; c < 4; ++c) EXPECT_EQ(g.occupied(c, r), r == 1 && c <= 1) << "cell " << c << ", " << r;
 }
 
-TEST(Obstacles, GridAddDiscMarksTheCellsWithinTheRadius) {
-  // A cell meets the disc if its centre is within the radius, and cannot if its centre is farther
-  // than the radius plus half the cell's diagonal (0.02 sqrt 2 / 2 = 0.0141 m).
+TEST(Obstacles, GridAddDiscMarksTheCellsWhoseCentreIsWithinTheRadius) {
   core::OccupancyGrid grid = core::make_grid(0.0, 0.0, 0.02, 50, 50);
   const Vector2d centre(0.503, 0.471);
   const double radius = 0.13;
   add_disc(grid, centre, radius);
-  const double half_diagonal = 0.02 * std::numbers::sqrt2 / 2.0;
   int marked = 0;
   for (int r = 0; r < grid.height; ++r) {
     for (int c = 0; c < grid.width; ++c) {
       const double d = (grid.corner(c, r) + Vector2d(0.01, 0.01) - centre).norm();
-      if (d <= radius) {
-        EXPECT_TRUE(grid.occupied(c, r)) << c << ", " << r;
-      }
-      if (d > radius + half_diagonal) {
-        EXPECT_FALSE(grid.occupied(c, r)) << c << ", " << r;
-      }
+      EXPECT_EQ(grid.occupied(c, r), d <= radius) << c << ", " << r;
       marked += grid.occupied(c, r);
     }
   }
-  // pi 0.13^2 / 0.02^2 = 133 cells' worth of area, plus the boundary's partial cells.
-  EXPECT_GT(marked, 133);
-  EXPECT_LT(marked, 200);
+  // pi 0.13^2 / 0.02^2 = 133 cells' worth of area: the centre rule neither adds a rim nor loses one.
+  EXPECT_NEAR(marked, 133, 8);
   // Partly off the grid: the part inside is marked, nothing fails.
   core::OccupancyGrid edge = core::make_grid(0.0, 0.0, 0.02, 10, 10);
-  add_disc(edge, Vector2d(-0.05, 0.1), 0.065);  // reaches x = 0.015: column 0 only
+  add_disc(edge, Vector2d(-0.05, 0.1), 0.065);  // reaches x = 0.015, past column 0's centre at 0.01
   for (int r = 0; r < 10; ++r)
     for (int c = 1; c < 10; ++c) EXPECT_FALSE(edge.occupied(c, r));
   EXPECT_TRUE(edge.occupied(0, 5));
-  // Radius 0: the cell holding the centre.
+  // A disc smaller than a cell marks the cell whose centre it holds, and none when it holds none.
   core::OccupancyGrid point = core::make_grid(0.0, 0.0, 0.02, 10, 10);
-  add_disc(point, Vector2d(0.05, 0.07), 0.0);
+  add_disc(point, Vector2d(0.051, 0.069), 0.005);
   EXPECT_EQ(std::count(point.cells.begin(), point.cells.end(), 1), 1);
   EXPECT_TRUE(point.occupied(2, 3));
+  add_disc(point, Vector2d(0.16, 0.16), 0.005);
+  EXPECT_EQ(std::count(point.cells.begin(), point.cells.end(), 1), 1);
   EXPECT_THROW(add_disc(point, Vector2d(0.05, 0.07), -0.1), std::invalid_argument);
 }
 

@@ -31,6 +31,7 @@ TEST(PipelineConfig, EveryKeyReachesItsField) {
   const auto p = read(
       "latency: 0.07\n"
       "walls: false\n"
+      "scan_margin: 0.025\n"
       "tags: {family: tag25h9, quad_decimate: 3, max_hamming: 0, min_decision_margin: 45, max_edge_rms: 0.004}\n"
       "roi: {enabled: false, full_frame_every: 12, lost_search_every: 4, margin: 0.03, pad_px: 2, quad_decimate: 1.5}\n"
       "tracker: {sigma_xy: 0.003, sigma_yaw: 0.02, process_v: 0.1, process_omega: 0.5, gate_chi2: 9,\n"
@@ -40,6 +41,7 @@ TEST(PipelineConfig, EveryKeyReachesItsField) {
       "grid: {resolution: 0.005}\n");
   EXPECT_EQ(p.latency, 0.07);
   EXPECT_FALSE(p.walls);
+  EXPECT_EQ(p.scan_margin, 0.025);
   EXPECT_EQ(p.detector.family, "tag25h9");
   EXPECT_EQ(p.detector.quad_decimate, 3.0);
   EXPECT_EQ(p.tags.max_hamming, 0);

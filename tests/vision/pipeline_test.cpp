@@ -80,13 +80,21 @@ TEST(Pipeline, TheBoxIsInTheGridAndTheRobotsAreNot) {
   const auto& g = out.grid;
   EXPECT_TRUE(g.occupied(g.col_of(1.5), g.row_of(1.5)));
   for (const auto& r : b.robots) EXPECT_FALSE(g.occupied(g.col_of(r.pose.x), g.row_of(r.pose.y)));
-  EXPECT_TRUE(g.occupied(0, 100));  // the arena's wall
+  EXPECT_FALSE(g.occupied(0, 100));  // the arena's wall is the scan's, not the grid's cells
   // Robot 0 (at 0.5, 0.6, facing +x) sees robot 1 (a disc of 0.1 m at 1.1, 0.6) straight ahead:
-  // 0.6 - 0.1 = 0.5 m, less up to two 1 cm cells (the disc's cells are marked conservatively).
+  // 0.6 - 0.1 = 0.5 m within half a 1 cm cell (cells whose centres the disc holds), less the
+  // 1 cm scan margin.
   const auto& ahead = out.robots[0].scan.front();
   EXPECT_EQ(ahead.bearing, 0.0);
   EXPECT_TRUE(ahead.hit);
-  EXPECT_NEAR(ahead.range, 0.49, 0.011);
+  EXPECT_NEAR(ahead.range, 0.49, 0.006);
+  // Behind it the wall at x = 0, 0.5 m away less the margin.
+  const auto behind = std::ranges::find_if(out.robots[0].scan, [](const control::RangeReading& q) {
+    return std::abs(std::abs(q.bearing) - M_PI) < 1e-9;
+  });
+  ASSERT_NE(behind, out.robots[0].scan.end());
+  EXPECT_TRUE(behind->hit);
+  EXPECT_NEAR(behind->range, 0.49, 0.005);
 }
 
 TEST(Pipeline, ARobotOutOfViewIsPredictedThenLostWithAZeroCommand) {

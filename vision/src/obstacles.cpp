@@ -9,6 +9,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "smbc/core/format.hpp"
+#include "smbc/core/polygon.hpp"
 #include "smbc/core/input_error.hpp"
 
 namespace smbc::vision {
@@ -19,7 +20,6 @@ using Eigen::Vector3d;
 using Contour = std::vector<cv::Point>;
 
 constexpr int kPixelShift = 4;       // fillPoly / polylines sub-pixel bits in the image: 1/16 px
-constexpr int kCellShift = 8;        // fillPoly sub-cell bits in the grid: 1/256 cell
 constexpr double kFarCells = 1e6;    // floor outlines are clamped to this many cells off the grid
 constexpr double kMaxCells = 1e8;    // largest grid, so that a typo in the resolution cannot take the memory
 constexpr int kMaxRadiusPx = 100;    // morphology radii and mask margins
@@ -84,46 +84,18 @@ cv::Point fixed_point(const Vector2d& p, int shift) {
   return {static_cast<int>(std::lround(p.x() * one)), static_cast<int>(std::lround(p.y() * one))};
 }
 
-double area(const std::vector<Vector2d>& pts) {
-  double a2 = 0.0;  // shoelace
-  for (std::size_t i = 0, n = pts.size(); i < n; ++i) {
-    const Vector2d& p = pts[i];
-    const Vector2d& q = pts[(i + 1) % n];
-    a2 += p.x() * q.y() - q.x() * p.y();
-  }
-  return 0.5 * std::abs(a2);
-}
+double area(const std::vector<Vector2d>& pts) { return 0.5 * std::abs(core::signed_area2(pts)); }
 
 // Step 3: the contour through the centres of the boundary pixels, moved half a pixel outward onto
-// their outer edges. Each vertex goes to where its two edges meet once each is moved 0.5 px along its
-// outward normal (a miter); a turn sharper than 120 degrees (a spike or the end of a one-pixel line)
-// gets the two corners of a square cap instead, as its miter would run far out or be undefined.
+// their outer edges (core::offset_polygon); a single pixel is its square.
 std::vector<Vector2d> pixel_edge_outline(const Contour& c) {
-  const std::size_t n = c.size();
   const Vector2d p0(c[0].x, c[0].y);
-  if (n == 1)
+  if (c.size() == 1)
     return {p0 + Vector2d(-0.5, -0.5), p0 + Vector2d(0.5, -0.5), p0 + Vector2d(0.5, 0.5), p0 + Vector2d(-0.5, 0.5)};
-  // findContours traces outer borders with the interior on the right of each edge (negative
-  // shoelace area in x right, y down); read the sign rather than assume it. A line of pixels has
-  // zero area and comes out right either way, its two sides being traced in opposite directions.
-  const double side = cv::contourArea(c, true) > 0.0 ? 1.0 : -1.0;
-  auto point = [&](std::size_t i) { return Vector2d(c[i % n].x, c[i % n].y); };
-  auto direction = [&](std::size_t i) { return (point(i + 1) - point(i)).normalized(); };  // from vertex i
-  auto outward = [&](const Vector2d& d) { return Vector2d(side * d.y(), -side * d.x()); };
-  std::vector<Vector2d> out;
-  out.reserve(n + 4);
-  for (std::size_t i = 0; i < n; ++i) {
-    const Vector2d p = point(i), d_in = direction(i + n - 1), d_out = direction(i);
-    const Vector2d n_in = outward(d_in), n_out = outward(d_out);
-    const double cos_turn = d_in.dot(d_out);
-    if (cos_turn >= -0.5) {
-      out.push_back(p + 0.5 * (n_in + n_out) / (1.0 + cos_turn));
-    } else {
-      out.push_back(p + 0.5 * (n_in + d_in));
-      out.push_back(p + 0.5 * (n_out - d_out));
-    }
-  }
-  return out;
+  std::vector<Vector2d> pts;
+  pts.reserve(c.size());
+  for (const cv::Point& p : c) pts.emplace_back(p.x, p.y);
+  return core::offset_polygon(pts, 0.5);
 }
 
 // Step 4: the top faces within one blob, as contours in image pixels (empty if nothing is left).
@@ -185,23 +157,31 @@ void mask_polygon(cv::Mat& ignore, const calibration::CameraModel& camera, const
   cv::polylines(ignore, polys, true, 255, 2 * margin_px + 1, cv::LINE_8, kPixelShift);
 }
 
-// Every cell that the segment a-b (cell units) touches: column by column, the rows that the
-// segment's y spans within the column.
-void mark_segment(core::OccupancyGrid& grid, const Vector2d& a, const Vector2d& b) {
-  const double x0 = std::min(a.x(), b.x()), x1 = std::max(a.x(), b.x());
-  const int c0 = std::max(0, static_cast<int>(std::floor(x0)));
-  const int c1 = std::min(grid.width - 1, static_cast<int>(std::floor(x1)));
-  const double dx = b.x() - a.x();
-  for (int c = c0; c <= c1; ++c) {
-    double ya = a.y(), yb = b.y();
-    if (dx != 0.0) {
-      const double slope = (b.y() - a.y()) / dx;
-      ya = a.y() + (std::max<double>(c, x0) - a.x()) * slope;
-      yb = a.y() + (std::min<double>(c + 1, x1) - a.x()) * slope;
+// Every cell whose centre lies inside the polygon (cell units, even-odd rule), row by row: the
+// outline's crossings of the row's centre line, each pair a span of cells. An edge counts for the
+// rows whose centre lies in [low end, high end), so a vertex on a centre line is crossed once.
+void fill_cell_centres(core::OccupancyGrid& grid, const std::vector<Vector2d>& poly, std::vector<double>& xs) {
+  double y_lo = poly.front().y(), y_hi = y_lo;
+  for (const Vector2d& v : poly) {
+    y_lo = std::min(y_lo, v.y());
+    y_hi = std::max(y_hi, v.y());
+  }
+  const int r0 = std::max(0, static_cast<int>(std::ceil(y_lo - 0.5)));
+  const int r1 = std::min(grid.height - 1, static_cast<int>(std::floor(y_hi - 0.5)));
+  for (int r = r0; r <= r1; ++r) {
+    const double y = r + 0.5;
+    xs.clear();
+    for (std::size_t i = 0; i < poly.size(); ++i) {
+      const Vector2d& a = poly[i];
+      const Vector2d& b = poly[(i + 1) % poly.size()];
+      if ((a.y() <= y) != (b.y() <= y)) xs.push_back(a.x() + (y - a.y()) * (b.x() - a.x()) / (b.y() - a.y()));
     }
-    const int r0 = std::max(0, static_cast<int>(std::floor(std::min(ya, yb))));
-    const int r1 = std::min(grid.height - 1, static_cast<int>(std::floor(std::max(ya, yb))));
-    for (int r = r0; r <= r1; ++r) grid.set(c, r, true);
+    std::sort(xs.begin(), xs.end());
+    for (std::size_t k = 0; k + 1 < xs.size(); k += 2) {
+      const int c0 = std::max(0, static_cast<int>(std::ceil(xs[k] - 0.5)));
+      const int c1 = std::min(grid.width - 1, static_cast<int>(std::floor(xs[k + 1] - 0.5)));
+      for (int c = c0; c <= c1; ++c) grid.set(c, r, true);
+    }
   }
 }
 
@@ -398,23 +378,15 @@ core::OccupancyGrid obstacle_grid(const std::vector<ObstacleBlob>& blobs, const 
   core::OccupancyGrid grid =
       core::make_grid(p.xmin, p.ymin, p.resolution, static_cast<int>(cells_along(p.xmax - p.xmin, p.resolution)),
                       static_cast<int>(cells_along(p.ymax - p.ymin, p.resolution)));
-  cv::Mat cells(grid.height, grid.width, CV_8UC1, grid.cells.data());  // row 0 = lowest y, as the grid
   std::vector<Vector2d> g;
-  Contour poly;
+  std::vector<double> crossings;
   for (const ObstacleBlob& blob : blobs) {
     g.clear();
     for (const Vector2d& v : blob.outline_floor)
       if (v.allFinite())
         g.emplace_back(std::clamp((v.x() - p.xmin) / p.resolution, -kFarCells, grid.width + kFarCells),
                        std::clamp((v.y() - p.ymin) / p.resolution, -kFarCells, grid.height + kFarCells));
-    if (g.empty()) continue;
-    if (g.size() >= 3) {
-      // Cell (c, r) spans [c, c + 1) in cell units and is image pixel (c, r), centred at c + 0.5.
-      poly.clear();
-      for (const Vector2d& v : g) poly.push_back(fixed_point(v - Vector2d(0.5, 0.5), kCellShift));
-      cv::fillPoly(cells, std::vector<Contour>{poly}, 1, cv::LINE_8, kCellShift);
-    }
-    for (std::size_t i = 0; i < g.size(); ++i) mark_segment(grid, g[i], g[(i + 1) % g.size()]);
+    if (g.size() >= 3) fill_cell_centres(grid, g, crossings);
   }
   return grid;
 }
@@ -429,11 +401,8 @@ void add_disc(core::OccupancyGrid& grid, const Vector2d& centre, double radius) 
             r1 = std::min(grid.height - 1, grid.row_of(centre.y() + radius));
   for (int r = r0; r <= r1; ++r) {
     for (int c = c0; c <= c1; ++c) {
-      // Gap from the centre to the closed cell square, per axis.
-      const Vector2d lo = grid.corner(c, r);
-      const double dx = std::max({lo.x() - centre.x(), centre.x() - (lo.x() + grid.resolution), 0.0});
-      const double dy = std::max({lo.y() - centre.y(), centre.y() - (lo.y() + grid.resolution), 0.0});
-      if (dx * dx + dy * dy <= radius * radius) grid.set(c, r, true);
+      const Vector2d d = grid.corner(c, r) + Vector2d::Constant(grid.resolution / 2) - centre;
+      if (d.squaredNorm() <= radius * radius) grid.set(c, r, true);
     }
   }
 }

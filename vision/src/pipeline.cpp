@@ -60,6 +60,8 @@ void validate(const PipelineParams& p) {
     throw e.prefixed("sensor.");
   }
   validate(p.tracker);
+  if (!(p.scan_margin >= 0.0 && p.scan_margin < 1.0))
+    throw core::InputError::quantity("scan_margin", "must be in [0, 1) m");
   if (!(p.latency >= 0.0 && p.latency < 1.0)) throw core::InputError::quantity("latency", "must be in [0, 1) s");
   if (!(p.nominal_dt > 0.0 && p.nominal_dt < 1.0)) throw core::InputError::quantity("nominal_dt", "must be in (0, 1) s");
 }
@@ -197,17 +199,6 @@ void Pipeline::find_obstacles_in(const cv::Mat& bgr) {
   const cv::Mat labels = classify_colours(bgr, params_.obstacles.classes);
   out_.obstacles = find_obstacles(labels, ignore_, camera_, params_.obstacles);
   out_.grid = obstacle_grid(out_.obstacles, params_.grid);
-  if (params_.walls) {
-    core::OccupancyGrid& g = out_.grid;
-    for (int c = 0; c < g.width; ++c) {
-      g.set(c, 0, true);
-      g.set(c, g.height - 1, true);
-    }
-    for (int r = 0; r < g.height; ++r) {
-      g.set(0, r, true);
-      g.set(g.width - 1, r, true);
-    }
-  }
 }
 
 // Step 5.
@@ -231,7 +222,9 @@ void Pipeline::control_robots(double t, double dt) {
                      (last_seen_[j]->t - seen_before_[j]->t);
         movers_.push_back({out_.robots[j].pose.position(), velocity, robots_[j].config.body_radius});
       }
-      scan_grid(scan_grid_, *pose, bearings_, params_.sensor.max_range, r.scan);
+      scan_grid(scan_grid_, params_.walls, *pose, bearings_, params_.sensor.max_range, r.scan);
+      for (control::RangeReading& q : r.scan)
+        if (q.hit) q.range = std::max(0.0, q.range - params_.scan_margin);
     } else {
       r.scan.clear();
       movers_.clear();

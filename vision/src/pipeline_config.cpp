@@ -37,6 +37,7 @@ void read_pipeline_params(const YAML::Node& node, const std::string& key, const 
   core::MapReader top(node, key, file);
   p.latency = top.non_negative("latency", p.latency);
   p.walls = top.boolean("walls", p.walls);
+  p.scan_margin = top.non_negative("scan_margin", p.scan_margin);
   if (YAML::Node n = top.optional_node("tags")) {
     core::MapReader r(n, top.key_path("tags"), file);
     p.detector.family = r.string("family", p.detector.family);

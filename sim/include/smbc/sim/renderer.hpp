@@ -5,7 +5,9 @@
 //      lines), flat distractors, then obstacles, grid blocks and robots from far to near (painter's
 //      order), each a prism of its height: visible sides shaded, then the top. A robot's tag lies on
 //      its top: a white quiet square, then the libapriltag pattern mapped by the plane's homography.
-//      Polygon edges are anti-aliased at 1/16 px.
+//      Polygon edges are anti-aliased at 1/16 px, each polygon drawn 0.7 canvas px inside its
+//      outline, as cv::fillPoly's anti-aliasing spreads it that far out (so that shapes have their
+//      true area in the image).
 //   2. With exposure > 0 the canvas is the mean of `motion_samples` renders over [t - exposure, t]
 //      (robots moved back along their velocity, moving obstacles at their times): motion blur.
 //   3. Box-filtered down to the ideal image, then remapped through the lens distortion (the map is

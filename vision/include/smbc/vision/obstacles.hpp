@@ -26,11 +26,10 @@
 //      again) back-projected onto z = h is the footprint. For blobs of several prisms of one class
 //      the intersection still holds every footprint (it may hold more: conservative); if it is
 //      empty (a prism taller than its class says), the whole blob on z = h stands in.
-//   5. The grid: each floor outline in cell units, filled with cv::fillPoly at 1/256 cell (which
-//      rounds its spans to whole cells: it may reach a cell beyond a sharp vertex, and miss a centre
-//      up to 0.2 cell inside an edge), then every cell that an outline edge passes through (exactly,
-//      column by column). Together: every cell that an outline overlaps, so that ranges read from
-//      the grid err short, toward safety.
+//   5. The grid: every cell whose centre lies inside a floor outline (row by row, the outline's
+//      crossings of the row's centre line). Unbiased: an edge is read within half a cell either way,
+//      so an obstacle thinner than a cell may fall between centres. Safety margins are the reader's
+//      (PipelineParams::scan_margin), not a grid inflated by up to a cell (as before 2026-12-22).
 #pragma once
 
 #include <array>
@@ -127,11 +126,11 @@ void mask_cylinder(cv::Mat& ignore, const calibration::CameraModel& camera, cons
 void mask_floor_polygon(cv::Mat& ignore, const calibration::CameraModel& camera,
                         const std::vector<Eigen::Vector2d>& polygon, int margin_px = 3);
 
-// Step 5: the grid of GridParams with every cell that a floor outline overlaps occupied.
+// Step 5: the grid of GridParams with every cell whose centre a floor outline holds occupied.
 core::OccupancyGrid obstacle_grid(const std::vector<ObstacleBlob>& blobs, const GridParams& grid);
 
-// Marks every cell that the closed disc overlaps (other robots enter the grid as discs); the part
-// outside the grid is ignored. centre, radius: m. Throws std::invalid_argument for a non-finite
+// Marks every cell whose centre the closed disc holds (other robots enter the grid as discs), as
+// step 5 does for outlines; the part outside the grid is ignored. centre, radius: m. Throws std::invalid_argument for a non-finite
 // centre or a negative or non-finite radius.
 void add_disc(core::OccupancyGrid& grid, const Eigen::Vector2d& centre, double radius);
 

@@ -14,11 +14,11 @@
 //   3. Detections become robot observations (tag_observations.hpp), which update the trackers;
 //      a robot not observed is predicted, and lost after tracker.lost_after.
 //   4. Obstacles: colour classes, the robots' bodies masked out at their estimates, blobs
-//      projected onto the planes of their classes' heights, into the obstacle grid; with walls,
-//      its outermost cells too.
+//      projected onto the planes of their classes' heights, into the obstacle grid.
 //   5. Per robot: the pose is predicted to the time its command takes effect (t + latency), the
 //      other robots that are not lost enter a copy of the grid as discs, the range scan is read
-//      from it and the controller steps. A lost robot gets a zero command; the command is given
+//      from it (with walls, the grid's edge is one), its hits shortened by scan_margin, and the
+//      controller steps. A lost robot gets a zero command; the command is given
 //      to its tracker, which predicts with it until the next frame (or, for recorded video, the
 //      robot's velocity between its last two observations).
 #pragma once
@@ -55,6 +55,9 @@ struct PipelineParams {
   GridParams grid;
   bool walls = true;          // the grid's edge is a wall (the arena's edge; a camera does not see a table's edge)
   core::RayLayout sensor;
+  // m, every hit of a scan reaches the controller this much shorter (not below 0): the grid reads
+  // within about a cell of the truth either way, and a corner between two rays is not seen at all.
+  double scan_margin = 0.01;
   TrackerParams tracker;
   control::ControllerParams controller;
   double latency = 0.0;       // s, from a frame's capture to its command taking effect at the robot

@@ -4,6 +4,7 @@
 //   vision:
 //     latency: 0.03                 # s, frame capture to command at the robot
 //     walls: true                   # the grid's edge is a wall
+//     scan_margin: 0.01             # m, scans' hits reach the controller this much shorter
 //     tags: {family: tag36h11, quad_decimate: 2, max_hamming: 1, min_decision_margin: 20,
 //            max_edge_rms: 0.01}
 //     roi: {enabled: true, full_frame_every: 30, lost_search_every: 10, margin: 0.06, pad_px: 6,

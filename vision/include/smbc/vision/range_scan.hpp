@@ -13,8 +13,10 @@
 namespace smbc::vision {
 
 // One reading per bearing (rad, from the heading; core::ray_bearings), rays from the robot's
-// centre into the grid, nothing seen beyond max_range (m).
-void scan_grid(const core::OccupancyGrid& grid, const control::Pose2& pose, std::span<const double> bearings,
-               double max_range, std::vector<control::RangeReading>& out);
+// centre into the grid, nothing seen beyond max_range (m). With walls the grid's edge is a wall
+// where it lies, not in the outermost cells (which would read every wall a cell short): a ray that
+// leaves the grid within max_range hits it there, and a robot outside the grid reads 0.
+void scan_grid(const core::OccupancyGrid& grid, bool walls, const control::Pose2& pose,
+               std::span<const double> bearings, double max_range, std::vector<control::RangeReading>& out);
 
 }  // namespace smbc::vision
