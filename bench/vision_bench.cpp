@@ -85,10 +85,10 @@ void BM_Pipeline(benchmark::State& state) {
   state.counters["found"] = benchmark::Counter(found, benchmark::Counter::kAvgIterations);
 }
 
-// The tag stage of the pipeline alone: the robots' windows at full resolution, and a whole frame
-// at decimation 2 every 30 frames (its cost spread over them), as the pipeline does while all are
-// tracked.
-void BM_RoiDetect(benchmark::State& state) {
+// The tag stage of the pipeline alone: the robots' windows at full resolution, enlarged `upsample`
+// times, and a whole frame at decimation 2 every 30 frames (its cost spread over them), as the
+// pipeline does while all are tracked.
+void roi_detect(benchmark::State& state, int upsample) {
   const Scene s = scene_of(state);
   calibration::TagDetectorParams p;
   const calibration::TagDetector whole(p);
@@ -103,12 +103,16 @@ void BM_RoiDetect(benchmark::State& state) {
     for (const auto& r : s.robots)
       rects.push_back(vision::search_window(s.camera, r.pose, {r.look.tag.id, r.look.tag.size, r.look.tag.offset,
                                                                r.look.tag.yaw, r.look.height}, {}));
-    auto dets = vision::detect_in_windows(windows, gray, vision::merge_windows(std::move(rects)));
+    auto dets = vision::detect_in_windows(windows, gray, vision::merge_windows(std::move(rects)), upsample);
     if (frame++ % 30 == 0) vision::merge_detections(dets, whole.detect(gray));
     for (const auto& d : dets) found += d.id < state.range(2);
   }
   state.counters["found"] = benchmark::Counter(found, benchmark::Counter::kAvgIterations);
 }
+
+void BM_RoiDetect(benchmark::State& state) { roi_detect(state, vision::RoiParams{}.upsample); }
+// The windows' enlargement against none, in one run (the last argument).
+void BM_RoiUpsample(benchmark::State& state) { roi_detect(state, static_cast<int>(state.range(4))); }
 
 void BM_Detect(benchmark::State& state) {
   const Scene s = scene_of(state);
@@ -158,6 +162,13 @@ BENCHMARK(BM_Pipeline)
 BENCHMARK(BM_RoiDetect)
     ->ArgNames({"w", "h", "robots", "h264"})
     ->Apply([](benchmark::internal::Benchmark* b) { sizes(b, false); })
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RoiUpsample)
+    ->ArgNames({"w", "h", "robots", "h264", "upsample"})
+    ->Apply([](benchmark::internal::Benchmark* b) {
+      for (int c : {0, 1})
+        for (int u : {1, 2, 3, 4}) b->Args({1280, 720, 4, c, u});
+    })
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Detect)
     ->ArgNames({"w", "h", "robots", "h264", "decimate"})

@@ -33,7 +33,7 @@ TEST(PipelineConfig, EveryKeyReachesItsField) {
       "walls: false\n"
       "scan_margin: 0.025\n"
       "tags: {family: tag25h9, quad_decimate: 3, max_hamming: 0, min_decision_margin: 45, max_edge_rms: 0.004}\n"
-      "roi: {enabled: false, full_frame_every: 12, lost_search_every: 4, margin: 0.03, pad_px: 2, quad_decimate: 1.5}\n"
+      "roi: {enabled: false, full_frame_every: 12, lost_search_every: 4, margin: 0.05, pad_px: 2, quad_decimate: 1.5, upsample: 3}\n"
       "tracker: {sigma_xy: 0.003, sigma_yaw: 0.02, process_v: 0.1, process_omega: 0.5, gate_chi2: 9,\n"
       "          reinit_after: 5, lost_after: 0.8}\n"
       "obstacles: {open_px: 0, close_px: 3, min_area_px: 12,\n"
@@ -51,9 +51,10 @@ TEST(PipelineConfig, EveryKeyReachesItsField) {
   EXPECT_FALSE(p.roi.enabled);
   EXPECT_EQ(p.roi.full_frame_every, 12);
   EXPECT_EQ(p.roi.lost_search_every, 4);
-  EXPECT_EQ(p.roi.margin, 0.03);
+  EXPECT_EQ(p.roi.margin, 0.05);
   EXPECT_EQ(p.roi.pad_px, 2);
   EXPECT_EQ(p.roi.quad_decimate, 1.5);
+  EXPECT_EQ(p.roi.upsample, 3);
   EXPECT_EQ(p.tracker.sigma_xy, 0.003);
   EXPECT_EQ(p.tracker.sigma_yaw, 0.02);
   EXPECT_EQ(p.tracker.process_v, 0.1);

@@ -31,13 +31,14 @@ TEST(RegionsOfInterest, SearchWindowHoldsTheTagWithItsMarginAndIsClippedToTheIma
   const control::Pose2 robot{1.2, 0.9, 0.7};
   const cv::Rect w = vision::search_window(cam, robot, m, p);
   ASSERT_FALSE(w.empty());
-  // Every corner of the square grown by the margin (0.08 + 2 * 0.06 m) is inside the window.
-  for (const auto& c : calibration::tag_corners(vision::tag_centre_of(robot, m), robot.yaw, 0.2, m.height)) {
+  // Every corner of the square grown by the margin (0.08 m + 2 margins) is inside the window.
+  for (const auto& c :
+       calibration::tag_corners(vision::tag_centre_of(robot, m), robot.yaw, m.size + 2.0 * p.margin, m.height)) {
     const auto px = *cam.project(c);
     EXPECT_TRUE(w.contains(cv::Point(static_cast<int>(px.x()), static_cast<int>(px.y()))));
   }
-  // Not much more: 0.2 m is about 150 px here, plus 2 * 6 px of padding.
-  EXPECT_LT(w.width, 260);
+  // Not much more: 0.14 m is about 105 px here (at 45 degrees, 150), plus 2 * 3 px of padding.
+  EXPECT_LT(w.width, 180);
   // A robot at the image's edge gets a clipped window; one far outside, none.
   const auto& k = cam.intrinsics();
   const cv::Rect image(0, 0, k.width, k.height);
@@ -88,7 +89,8 @@ TEST(RegionsOfInterest, DetectInWindowsFindsTheTagsTheWholeFrameFindsWithTheSame
   ASSERT_EQ(found.size(), 3u);
   for (std::size_t i = 0; i < 3; ++i) {
     EXPECT_EQ(found[i].id, whole[i].id);
-    for (int c = 0; c < 4; ++c) EXPECT_LT((found[i].corners[c] - whole[i].corners[c]).norm(), 0.05);
+    // libapriltag's threshold tiles start at the window's corner: a few hundredths of a pixel.
+    for (int c = 0; c < 4; ++c) EXPECT_LT((found[i].corners[c] - whole[i].corners[c]).norm(), 0.1);
   }
   // Merging the same tags again adds nothing; a tag of another place is kept.
   auto merged = found;
@@ -142,4 +144,49 @@ TEST(RegionsOfInterest, SweepBandsCoverTheImageAndHoldEveryTagWhole) {
           << "every " << every << ", tag at " << tag;
     }
   }
+}
+
+// Step 3: 11 px tags turned near 45 degrees, where libapriltag's quads are least sure: enlarged
+// windows find every one, with corners nearer the truth than the windows at their own size give
+// (measured: 0.24 px RMS at 1, 0.08 px at 2).
+TEST(RegionsOfInterest, EnlargedWindowsPutSmallTurnedTagsCornersNearerTheTruth) {
+  calibration::OverheadRig rig;
+  rig.height = 3.0;
+  rig.hfov = 2.0;  // fx = 640 / tan(1) = 411 px: an 8 cm tag 2.92 m away is 11 px
+  rig.width = 1280;
+  rig.height_px = 720;
+  rig.target = {2.5, 2.0};
+  const auto cam = calibration::CameraModel::from_rig(rig);
+  const sim::Renderer renderer(cam, sim::RenderParams{});  // noise 2 grey levels, lighting, vignetting
+  std::vector<sim::RobotState> robots;
+  for (int i = 0; i < 24; ++i) {
+    sim::RobotState r;
+    r.pose = {1.0 + 0.6 * (i % 6), 1.0 + 0.6 * (i / 6), M_PI / 4 + 0.05 * (i % 5) + M_PI / 2 * (i % 4)};
+    r.look.tag.id = i;
+    robots.push_back(r);
+  }
+  cv::Mat gray;
+  cv::cvtColor(renderer.render(sim::World{}, 0.0, robots, 0), gray, cv::COLOR_BGR2GRAY);
+  const calibration::TagDetector detector({.quad_decimate = 1.0});
+  std::vector<cv::Rect> windows;
+  for (const auto& r : robots)
+    windows.push_back(vision::search_window(cam, r.pose, {.id = r.look.tag.id, .size = r.look.tag.size,
+                                                          .height = r.look.height}, {}));
+  windows = vision::merge_windows(windows);
+  auto score = [&](int upsample) {
+    int found = 0;
+    double sq = 0.0;
+    for (const auto& d : vision::detect_in_windows(detector, gray, windows, upsample)) {
+      if (d.id < 0 || d.id >= 24) continue;
+      ++found;
+      const auto truth = renderer.tag_corners_px(robots[static_cast<std::size_t>(d.id)]);
+      for (int c = 0; c < 4; ++c) sq += (d.corners[c] - truth[c]).squaredNorm();
+    }
+    return std::pair{found, found ? std::sqrt(sq / (4 * found)) : 0.0};
+  };
+  const auto [found1, rms1] = score(1);
+  const auto [found2, rms2] = score(2);
+  EXPECT_EQ(found1, 24);
+  EXPECT_EQ(found2, 24);
+  EXPECT_LT(rms2, 0.5 * rms1) << rms1 << " px at 1, " << rms2 << " px at 2";
 }

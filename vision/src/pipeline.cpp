@@ -143,7 +143,7 @@ void Pipeline::detect(const cv::Mat& gray, double t) {
     out_.windows.push_back(window);
   }
   out_.windows = merge_windows(std::move(out_.windows));
-  out_.detections = detect_in_windows(*window_detector_, gray, out_.windows);
+  out_.detections = detect_in_windows(*window_detector_, gray, out_.windows, params_.roi.upsample);
   // Without regions of interest every frame is searched whole (at the windows' resolution every
   // lost_search_every frames while a robot is lost); with them only the first frame is, at the
   // windows' resolution, and otherwise the whole frame is swept, a band per frame.

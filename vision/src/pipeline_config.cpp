@@ -56,6 +56,7 @@ void read_pipeline_params(const YAML::Node& node, const std::string& key, const 
     p.roi.margin = r.non_negative("margin", p.roi.margin);
     p.roi.pad_px = r.integer("pad_px", p.roi.pad_px);
     p.roi.quad_decimate = r.positive("quad_decimate", p.roi.quad_decimate);
+    p.roi.upsample = r.integer("upsample", p.roi.upsample);
     r.done();
   }
   if (YAML::Node n = top.optional_node("tracker")) {

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <opencv2/imgproc.hpp>
+#include <stdexcept>
 
 #include "smbc/calibration/tag_family.hpp"
 #include "smbc/core/input_error.hpp"
@@ -18,6 +20,8 @@ void validate(const RoiParams& p) {
     throw core::InputError::quantity("roi.margin", "must be a non-negative number");
   if (p.pad_px < 0) throw core::InputError::quantity("roi.pad_px", "must not be negative");
   if (!(p.quad_decimate >= 1.0)) throw core::InputError::quantity("roi.quad_decimate", "must be at least 1");
+  if (p.upsample < 1 || p.upsample > 4)
+    throw core::InputError::quantity("roi.upsample", "must be 1, 2, 3 or 4, got " + std::to_string(p.upsample));
 }
 
 cv::Rect search_window(const calibration::CameraModel& camera, const control::Pose2& robot, const TagMount& mount,
@@ -91,13 +95,20 @@ cv::Rect sweep_band(cv::Size image, int every, std::uint64_t frame, int overlap_
 }
 
 std::vector<calibration::TagDetection> detect_in_windows(const calibration::TagDetector& detector, const cv::Mat& gray,
-                                                         std::span<const cv::Rect> windows) {
+                                                         std::span<const cv::Rect> windows, int upsample) {
+  if (upsample < 1) throw std::invalid_argument("detect_in_windows: upsample must be at least 1");
   std::vector<calibration::TagDetection> out;
+  cv::Mat enlarged;
+  const double s = upsample;
   for (const cv::Rect& w : windows) {
-    const Eigen::Vector2d offset(w.x, w.y);
-    for (auto d : detector.detect(gray(w))) {
-      for (auto& c : d.corners) c += offset;
-      d.centre += offset;
+    // cv::resize puts the centre of enlarged pixel u at (u + 0.5) / s - 0.5 of the window's.
+    const auto back = [&](const Eigen::Vector2d& p) -> Eigen::Vector2d {
+      return {(p.x() + 0.5) / s - 0.5 + w.x, (p.y() + 0.5) / s - 0.5 + w.y};
+    };
+    if (upsample > 1) cv::resize(gray(w), enlarged, cv::Size(), s, s, cv::INTER_CUBIC);
+    for (auto d : detector.detect(upsample > 1 ? enlarged : gray(w))) {
+      for (auto& c : d.corners) c = back(c);
+      d.centre = back(d.centre);
       out.push_back(d);
     }
   }

@@ -7,7 +7,11 @@
 //      projected with the camera model, its bounding box padded by pad_px and clipped to the image.
 //   2. Windows that overlap are merged into their bounding box until none do, so that no tag is
 //      searched twice and a tag on the seam between two windows is still whole in one.
-//   3. Each window is detected alone and its corners moved back into the image's pixels.
+//   3. Each window is detected alone, enlarged `upsample` times first (bicubic), and its corners
+//      moved back into the image's pixels. libapriltag segments a tag's edges from the pixels'
+//      gradients; at 12-16 px a side, and turned near 45 degrees, its quads often fail, and an
+//      enlarged window gives it several pixels per edge pixel (on the camera loop's frames: 98.3-98.8 %
+//      of the fully visible tags found at 1, all at 2; bench/README.md has the cost).
 //   4. Sweeps: a search of the whole frame spread over several frames, one band of the image per
 //      frame, so that no single frame pays for a whole one (a lost robot's search at decimate 1
 //      is 20-90 ms at 720p, several frame periods for the other robots' commands). The bands
@@ -34,9 +38,10 @@ struct RoiParams {
   // resolution is swept once in this many: a robot missing from the table must not make any frame
   // as slow as that (90 ms at 720p)
   int lost_search_every = 10;
-  double margin = 0.06;       // m, added to each side of the tag square on its plane (step 1)
-  int pad_px = 6;             // px, added to each side of the window
+  double margin = 0.03;       // m, added to each side of the tag square on its plane (step 1)
+  int pad_px = 3;             // px, added to each side of the window
   double quad_decimate = 1.0; // libapriltag's decimation inside windows
+  int upsample = 2;           // 1..4, windows are enlarged this many times before detection (step 3)
 };
 
 // Throws core::InputError naming the field ("roi.margin: ...").
@@ -49,9 +54,10 @@ cv::Rect search_window(const calibration::CameraModel& camera, const control::Po
 // Step 2.
 std::vector<cv::Rect> merge_windows(std::vector<cv::Rect> windows);
 
-// Step 3: the detections of every window, in the image's pixels (gray: the whole frame, CV_8UC1).
+// Step 3: the detections of every window, in the image's pixels (gray: the whole frame, CV_8UC1),
+// each window enlarged upsample (>= 1) times first.
 std::vector<calibration::TagDetection> detect_in_windows(const calibration::TagDetector& detector, const cv::Mat& gray,
-                                                         std::span<const cv::Rect> windows);
+                                                         std::span<const cv::Rect> windows, int upsample = 1);
 
 // Step 4: the overlap of a sweep's bands, px: the widest (across the bands) that any of the tags,
 // grown by its white border (a cell, size / 8) and pad_px, projects anywhere in the image.
