@@ -144,7 +144,6 @@ void CameraLoop::process_frame(const sim::Simulation& sim, double tf, const cv::
     if (sim::tag_visible_fraction(filming_.camera(), sc_.world, tf, states, i) >= 1.0) {
       ++visible_;
       if (r.observed) ++found_;
-      else if (getenv("DBGD")) fprintf(stderr, "MISS %.3f %zu %.3f %.3f %.3f v %.3f w %.3f dup %d status %d\n", t, i, truth[i].x, truth[i].y, truth[i].yaw, sim.robots()[i].velocity().v, sim.robots()[i].velocity().omega, r.duplicated, int(r.status));
     }
     if (r.status == vision::TrackStatus::Lost) continue;
     e.error_m = (r.pose.position() - truth[i].position()).norm();
