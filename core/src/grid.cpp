@@ -40,6 +40,21 @@ OccupancyGrid make_grid(double origin_x, double origin_y, double resolution, int
   return g;
 }
 
+void crop(const OccupancyGrid& grid, Vec2 lo, Vec2 hi, OccupancyGrid& out) {
+  const int c0 = std::clamp(grid.col_of(lo.x()), 0, grid.width), c1 = std::clamp(grid.col_of(hi.x()) + 1, c0, grid.width);
+  const int r0 = std::clamp(grid.row_of(lo.y()), 0, grid.height), r1 = std::clamp(grid.row_of(hi.y()) + 1, r0, grid.height);
+  out.origin_x = grid.origin_x + c0 * grid.resolution;
+  out.origin_y = grid.origin_y + r0 * grid.resolution;
+  out.resolution = grid.resolution;
+  out.width = c1 - c0;
+  out.height = r1 - r0;
+  out.cells.resize(static_cast<std::size_t>(out.width) * static_cast<std::size_t>(out.height));
+  for (int r = r0; r < r1; ++r) {
+    const auto from = grid.cells.begin() + static_cast<std::ptrdiff_t>(r) * grid.width + c0;
+    std::copy(from, from + out.width, out.cells.begin() + static_cast<std::ptrdiff_t>(r - r0) * out.width);
+  }
+}
+
 void validate(const OccupancyGrid& grid) {
   if (!std::isfinite(grid.resolution) || grid.resolution <= 0.0)
     throw InputError::quantity("grid.resolution", "must be a positive number, got " + std::to_string(grid.resolution));

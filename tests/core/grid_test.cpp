@@ -219,5 +219,37 @@ TEST(DistanceToOccupied, HandCases) {
   EXPECT_THROW(distance_to_occupied(g, {0, 0}, -1.0), std::invalid_argument);
 }
 
+
+TEST(GridCrop, AWindowReadsAsTheGridDoesAndIsClippedToIt) {
+  OccupancyGrid g = make_grid(-1.0, 0.5, 0.1, 30, 20);
+  for (int r = 0; r < g.height; ++r)
+    for (int c = 0; c < g.width; ++c) g.set(c, r, (c * 7 + r * 3) % 5 == 0);
+  OccupancyGrid w;
+  crop(g, {0.05, 1.02}, {0.61, 1.38}, w);  // columns 10..16, rows 5..8
+  EXPECT_EQ(w.width, 7);
+  EXPECT_EQ(w.height, 4);
+  EXPECT_NEAR(w.origin_x, 0.0, 1e-12);
+  EXPECT_NEAR(w.origin_y, 1.0, 1e-12);
+  for (int r = 0; r < w.height; ++r)
+    for (int c = 0; c < w.width; ++c) EXPECT_EQ(w.occupied(c, r), g.occupied(c + 10, r + 5)) << c << ", " << r;
+  // Rays that stay inside read the same distance.
+  for (double a = 0.0; a < 6.28; a += 0.3) {
+    const auto in_grid = cast_ray(g, {0.33, 1.19}, a, 0.15), in_window = cast_ray(w, {0.33, 1.19}, a, 0.15);
+    ASSERT_EQ(in_grid.has_value(), in_window.has_value()) << a;
+    if (in_grid) {
+      EXPECT_NEAR(*in_grid, *in_window, 1e-12) << a;
+    }
+  }
+  // Clipped at the grid's edge; a box off the grid gives an empty window.
+  crop(g, {-5.0, -5.0}, {-0.95, 0.55}, w);
+  EXPECT_EQ(w.width, 1);
+  EXPECT_EQ(w.height, 1);
+  EXPECT_EQ(w.occupied(0, 0), g.occupied(0, 0));
+  crop(g, {10.0, 10.0}, {11.0, 11.0}, w);
+  EXPECT_EQ(w.width, 0);
+  EXPECT_EQ(w.height, 0);
+  EXPECT_TRUE(w.cells.empty());
+}
+
 }  // namespace
 }  // namespace smbc::core

@@ -210,7 +210,10 @@ void Pipeline::control_robots(double t, double dt) {
     const auto pose = trackers_[i].predict(t_cmd);
     r.command_pose = pose.value_or(control::Pose2{});
     if (pose) {
-      scan_grid_ = out_.grid;
+      // Only the cells within reach of the robot (a cell beyond): no ray leaves this window within
+      // max_range but through the grid's own edge, so walls read as they do in the whole grid.
+      const control::Vec2 reach = control::Vec2::Constant(params_.sensor.max_range + params_.grid.resolution);
+      core::crop(out_.grid, pose->position() - reach, pose->position() + reach, scan_grid_);
       movers_.clear();
       for (std::size_t j = 0; j < n; ++j) {
         if (j == i || out_.robots[j].status == TrackStatus::Lost) continue;

@@ -60,6 +60,11 @@ struct OccupancyGrid {
 // A grid of width x height free cells.
 OccupancyGrid make_grid(double origin_x, double origin_y, double resolution, int width, int height);
 
+// The whole cells of `grid` that meet [lo, hi] (m), clipped to the grid, into `out` (its buffer
+// reused): the same lattice, so that a ray inside the window reads what it reads in the grid. Empty
+// (0 x 0) when the box misses the grid.
+void crop(const OccupancyGrid& grid, Vec2 lo, Vec2 hi, OccupancyGrid& out);
+
 // Throws InputError naming the quantity (grid.resolution, ...): resolution positive and finite, origin finite,
 // width and height non-negative, cells.size() == width * height.
 void validate(const OccupancyGrid& grid);

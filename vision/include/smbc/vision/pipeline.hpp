@@ -16,7 +16,7 @@
 //   4. Obstacles: colour classes, the robots' bodies masked out at their estimates, blobs
 //      projected onto the planes of their classes' heights, into the obstacle grid.
 //   5. Per robot: the pose is predicted to the time its command takes effect (t + latency), the
-//      other robots that are not lost enter a copy of the grid as discs, the range scan is read
+//      other robots that are not lost enter a copy of the grid within its reach as discs, the range scan is read
 //      from it (with walls, the grid's edge is one), its hits shortened by scan_margin, and the
 //      controller steps. A lost robot gets a zero command; the command is given
 //      to its tracker, which predicts with it until the next frame (or, for recorded video, the
@@ -131,7 +131,7 @@ class Pipeline {
   };
   std::vector<std::optional<Seen>> last_seen_, seen_before_;  // per robot, for !robots_follow_commands
   FrameOutput out_;
-  core::OccupancyGrid scan_grid_;  // per robot: out_.grid plus the other robots
+  core::OccupancyGrid scan_grid_;  // per robot: out_.grid within its reach, plus the other robots
   std::vector<control::MovingDisc> movers_;  // per robot: the other robots, for the ttc layer
   cv::Mat ignore_;
   long frames_ = 0;
