@@ -21,6 +21,23 @@ controller:
   turn_full_deg: 90
   d_far: 0
   nearest_obstacle: false
+  nearest_fade: 0
+  speed_governor: true
+  governor_margin: 0.03
+  governor_inner_margin: 0.005
+  governor_latency: 0
+  governor_brake_share: 0.5
+  escape: true
+  escape_stall_time: 15
+  escape_progress: 0.2
+  escape_sweep_time: 8
+  escape_leave_clear: 1
+  escape_return_radius: 0.25
+  ttc: true
+  ttc_horizon: 4
+  ttc_pass_bias_deg: 9.740282517224
+  ttc_hysteresis_deg: 20.0535228295788
+  ttc_margin: 0
   motion_d_r: 8
   motion_d_phi: 4
   lookahead: 0.2
