@@ -32,8 +32,8 @@ namespace smbc::control {
 struct TimeToCollisionParams {
   bool enabled = true;
   double horizon = 4.0;      // s, collisions further in the future are ignored (3-6 s measured alike, README)
-  double pass_bias = 0.17;   // rad (10 degrees), step 4's cost of a heading left of the goal
-  double hysteresis = 0.35;  // rad (20 degrees), step 3's cost of changing side
+  double pass_bias = 0.17;   // rad (9.74 degrees), step 4's cost of a heading left of the goal
+  double hysteresis = 0.35;  // rad (20.05 degrees), step 3's cost of changing side
   double margin = 0.0;       // m, clearance kept from a mover beyond the stop distance (d_stop; README)
 };
 
