@@ -282,3 +282,31 @@ TEST(Pipeline, OnTheSampleFindsTheRobotInEveryFrameWithinAMillimetre) {
   // on the same scenario's uncompressed frames (smbc sim --camera, README).
   EXPECT_LT(yaw_rmse, 0.45);
 }
+
+// The other robots reach the time-to-collision layer as movers with the velocity of their last
+// two tag observations: one crossing the path ahead makes it claim, the same one standing still
+// 0.6 m to the side does not (it is not in the way).
+TEST(Pipeline, AnotherRobotCrossingAheadIsAMoverWithItsObservedVelocity) {
+  auto ttc_claim = [](double crossing_speed) {
+    test::TwoRobotTable b(0.6, {Vector2d(1.8, 0.6), Vector2d(1.1, 0.1)}, false);
+    b.robots[0].pose = {0.5, 0.6, 0.0};
+    b.robots[0].velocity = {0.2, 0.0};
+    b.robots[1].pose = {1.1, 1.2, -M_PI / 2};
+    b.robots[1].velocity = {crossing_speed, 0.0};
+    vision::PipelineParams params = b.params();
+    params.robots_follow_commands = false;  // both move as set here, whatever they are sent
+    vision::Pipeline p(b.camera, params, b.config);
+    const double dt = 1.0 / 30.0;
+    double claim = 0.0;
+    for (int k = 0; k < 6; ++k) {
+      const auto& out = p.process(b.frame(k * dt, static_cast<std::uint64_t>(k)), k * dt);
+      EXPECT_EQ(out.robots[1].status, vision::TrackStatus::Tracked) << k;
+      for (const auto& layer : out.robots[0].control.trace.layers())
+        if (layer.name == "ttc") claim = layer.claim;
+      b.advance(dt);
+    }
+    return claim;
+  };
+  EXPECT_GT(ttc_claim(0.3), 0.5);
+  EXPECT_EQ(ttc_claim(0.0), 0.0);
+}

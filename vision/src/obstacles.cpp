@@ -9,8 +9,8 @@
 #include <opencv2/imgproc.hpp>
 
 #include "smbc/core/format.hpp"
-#include "smbc/core/polygon.hpp"
 #include "smbc/core/input_error.hpp"
+#include "smbc/core/polygon.hpp"
 
 namespace smbc::vision {
 namespace {
