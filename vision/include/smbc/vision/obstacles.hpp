@@ -130,8 +130,8 @@ void mask_floor_polygon(cv::Mat& ignore, const calibration::CameraModel& camera,
 core::OccupancyGrid obstacle_grid(const std::vector<ObstacleBlob>& blobs, const GridParams& grid);
 
 // Marks every cell whose centre the closed disc holds (other robots enter the grid as discs), as
-// step 5 does for outlines; the part outside the grid is ignored. centre, radius: m. Throws std::invalid_argument for a non-finite
-// centre or a negative or non-finite radius.
+// step 5 does for outlines; the part outside the grid is ignored. centre, radius: m. Throws
+// std::invalid_argument for a non-finite centre or a negative or non-finite radius.
 void add_disc(core::OccupancyGrid& grid, const Eigen::Vector2d& centre, double radius);
 
 }  // namespace smbc::vision

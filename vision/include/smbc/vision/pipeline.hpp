@@ -16,11 +16,11 @@
 //   4. Obstacles: colour classes, the robots' bodies masked out at their estimates, blobs
 //      projected onto the planes of their classes' heights, into the obstacle grid.
 //   5. Per robot: the pose is predicted to the time its command takes effect (t + latency), the
-//      other robots that are not lost enter a copy of the grid within its reach as discs, the range scan is read
-//      from it (with walls, the grid's edge is one), its hits shortened by scan_margin, and the
-//      controller steps. A lost robot gets a zero command; the command is given
-//      to its tracker, which predicts with it until the next frame (or, for recorded video, the
-//      robot's velocity between its last two observations).
+//      other robots that are not lost enter a copy of the grid within its reach as discs, the
+//      range scan is read from it (with walls, the grid's edge is one), its hits shortened by
+//      scan_margin, and the controller steps. A lost robot gets a zero command; the command is
+//      given to its tracker, which predicts with it until the next frame (or, for recorded video,
+//      the robot's velocity between its last two observations).
 #pragma once
 
 #include <memory>
