@@ -488,44 +488,33 @@ TEST(Obstacles, ValidateNamesTheKey) {
 // ---------------------------------------------------------------------------------------------
 // 4. The grid.
 
-// The distance between a box and a grid cell, both closed convex polygons: 0 if they meet, else
-// attained at a vertex of one of them.
-double gap(const sim::Box& box, const core::OccupancyGrid& grid, int col, int row) {
-  const Vector2d lo = grid.corner(col, row), hi = grid.corner(col + 1, row + 1);
-  const sim::Box cell{0.5 * (lo + hi), hi - lo, 0.0};
-  double d = 1e9;
-  for (const Vector2d& c : sim::outline(cell)) d = std::min(d, sim::signed_distance(box, c));
-  for (const Vector2d& c : sim::outline(box)) d = std::min(d, sim::signed_distance(cell, c));
-  return std::max(d, 0.0);
-}
-
-TEST(Obstacles, GridMarksTheBoxCellsAndNoneFartherThanOneCell) {
+TEST(Obstacles, GridMarksTheBoxFootprintWithinMillimetres) {
+  // A box seen from a tilted camera, its sides toward the camera in view, its edges off the cells'
+  // lattice: the cells whose centres lie more than 3 mm inside the footprint are occupied and those
+  // more than 3 mm outside it free, on every side (measured: 1.7 mm at worst; the grid that marked
+  // every cell an outline touched could not pass this).
   const auto camera = rig(0.3);
-  const sim::Box box{Vector2d(1.35, 1.25), Vector2d(0.3, 0.2), 0.4};
+  const sim::Box box{Vector2d(1.353, 1.247), Vector2d(0.3, 0.2), 0.3};  // off the cells' lattice
   const GridParams gp{0.01, 0.0, 0.0, 2.0, 2.0};
   const core::OccupancyGrid grid = obstacle_grid(blobs_in(render(camera, world_of({box})), camera), gp);
   ASSERT_EQ(grid.width, 200);
   ASSERT_EQ(grid.height, 200);
-  int inside = 0, occupied = 0;
-  double worst = 0.0;
+  int occupied = 0;
+  double worst_out = -1.0, worst_in = 1.0;  // m: the farthest occupied centre outside, free inside
   for (int r = 0; r < grid.height; ++r) {
     for (int c = 0; c < grid.width; ++c) {
-      const Vector2d centre = grid.corner(c, r) + Vector2d(0.005, 0.005);
-      if (sim::contains(box, centre)) {
-        ++inside;
-        EXPECT_TRUE(grid.occupied(c, r)) << "cell " << c << ", " << r << " inside the box";
-      }
+      const double d = sim::signed_distance(box, grid.corner(c, r) + Vector2d(0.005, 0.005));
       if (grid.occupied(c, r)) {
         ++occupied;
-        worst = std::max(worst, gap(box, grid, c, r));
+        worst_out = std::max(worst_out, d);
+      } else {
+        worst_in = std::min(worst_in, d);
       }
     }
   }
-  EXPECT_LE(worst, gp.resolution);
-  // 0.3 x 0.2 m is 600 cells; the cells along the 1 m perimeter, about 100, may come on top.
-  EXPECT_NEAR(inside, 600, 30);
-  EXPECT_GE(occupied, inside);
-  EXPECT_LE(occupied, inside + 150);
+  EXPECT_LE(worst_out, 0.003);
+  EXPECT_GE(worst_in, -0.003);
+  EXPECT_NEAR(occupied, 600, 40);  // 0.3 x 0.2 m
 }
 
 TEST(Obstacles, GridCellsAreOccupiedWhenTheirCentreIsInside) {
