@@ -113,15 +113,11 @@ int differing_pixels(const cv::Mat& a, const cv::Mat& b) {
   return n;
 }
 
-// Twice the signed area of a polygon in the floor's x/y: positive when counter-clockwise.
+// Twice the signed area of the corners in the floor's x/y: positive when counter-clockwise.
 double signed_area2(const std::array<Vector3d, 4>& c) {
-  double a = 0.0;
-  for (int i = 0; i < 4; ++i) {
-    const Vector3d& p = c[i];
-    const Vector3d& q = c[(i + 1) % 4];
-    a += p.x() * q.y() - q.x() * p.y();
-  }
-  return a;
+  std::array<Vector2d, 4> xy;
+  for (int i = 0; i < 4; ++i) xy[i] = c[i].head<2>();
+  return core::signed_area2(xy);
 }
 
 // A scene with a bit of everything: an obstacle and two robots.
@@ -469,9 +465,7 @@ TEST(TagCorners, PixelCornersAreTheProjectedFloorCorners) {
   }
   // In the image (v down) libapriltag's order is counter-clockwise as one looks at the picture:
   // a negative shoelace sum in (u, v).
-  double a = 0.0;
-  for (int k = 0; k < 4; ++k) a += px[k].x() * px[(k + 1) % 4].y() - px[(k + 1) % 4].x() * px[k].y();
-  EXPECT_LT(a, 0.0);
+  EXPECT_LT(core::signed_area2(px), 0.0);
 }
 
 // ---------------------------------------------------------------------------------------------
