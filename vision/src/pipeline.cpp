@@ -205,14 +205,14 @@ void Pipeline::find_obstacles_in(const cv::Mat& bgr) {
 void Pipeline::control_robots(double t, double dt) {
   const double t_cmd = t + params_.latency;
   const std::size_t n = robots_.size();
+  // Each scan reads only the cells within reach of its robot (a cell beyond): no ray leaves that
+  // window within max_range but through the grid's own edge, so walls read as in the whole grid.
+  const control::Vec2 reach = control::Vec2::Constant(params_.sensor.max_range + params_.grid.resolution);
   for (std::size_t i = 0; i < n; ++i) {
     RobotOutput& r = out_.robots[i];
     const auto pose = trackers_[i].predict(t_cmd);
     r.command_pose = pose.value_or(control::Pose2{});
     if (pose) {
-      // Only the cells within reach of the robot (a cell beyond): no ray leaves this window within
-      // max_range but through the grid's own edge, so walls read as they do in the whole grid.
-      const control::Vec2 reach = control::Vec2::Constant(params_.sensor.max_range + params_.grid.resolution);
       core::crop(out_.grid, pose->position() - reach, pose->position() + reach, scan_grid_);
       movers_.clear();
       for (std::size_t j = 0; j < n; ++j) {
