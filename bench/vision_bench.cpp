@@ -67,9 +67,10 @@ Scene scene_of(const benchmark::State& state) {
                state.range(3) != 0);
 }
 
-void BM_Pipeline(benchmark::State& state) {
+void pipeline(benchmark::State& state, bool refine) {
   const Scene s = scene_of(state);
   vision::PipelineParams p;
+  p.refine.enabled = refine;
   p.grid = {0.01, 0.0, 0.0, 5.0, 5.0};
   std::vector<vision::PipelineRobot> robots;
   for (const auto& r : s.scenario.robots)
@@ -84,6 +85,10 @@ void BM_Pipeline(benchmark::State& state) {
   }
   state.counters["found"] = benchmark::Counter(found, benchmark::Counter::kAvgIterations);
 }
+
+void BM_Pipeline(benchmark::State& state) { pipeline(state, true); }
+// Without the corners' photometric refinement (calibration/tag_refine.hpp): its cost, in one run.
+void BM_PipelineUnrefined(benchmark::State& state) { pipeline(state, false); }
 
 // The tag stage of the pipeline alone: the robots' windows at full resolution, enlarged `upsample`
 // times, and a whole frame at decimation 2 every 30 frames (its cost spread over them), as the
@@ -157,6 +162,12 @@ BENCHMARK(BM_Pipeline)
     ->Apply([](benchmark::internal::Benchmark* b) {
       sizes(b, false);
       for (int n : {1, 16, 32}) b->Args({1280, 720, n, 0});
+    })
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PipelineUnrefined)
+    ->ArgNames({"w", "h", "robots", "h264"})
+    ->Apply([](benchmark::internal::Benchmark* b) {
+      for (int n : {1, 4, 16, 32}) b->Args({1280, 720, n, 0});
     })
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RoiDetect)

@@ -51,6 +51,7 @@ void normalise(const cv::Mat& frame, const calibration::Intrinsics& k, cv::Mat& 
 
 void validate(const PipelineParams& p) {
   validate(p.tags);
+  calibration::validate(p.refine);
   validate(p.roi);
   validate(p.obstacles);
   validate(p.grid);
@@ -79,6 +80,7 @@ Pipeline::Pipeline(const calibration::CameraModel& camera, const PipelineParams&
                                        "tag id " + std::to_string(r.tag.id) + " is already another robot's");
     control::validate(params_.controller, r.config);
     mounts_.push_back(r.tag);
+    patterns_.push_back(calibration::tag_image(params_.detector.family, r.tag.id));
     trackers_.emplace_back(params_.tracker, r.config.axle_length);
     controllers_.emplace_back(params_.controller, r.config);
   }
@@ -110,6 +112,7 @@ const FrameOutput& Pipeline::process(const cv::Mat& frame, double t) {
   const double dt = frames_ > 0 ? t - last_t_ : params_.nominal_dt;
   out_.t = t;
   detect(gray, t);
+  refine_corners(gray);
   observe(t);
   find_obstacles_in(bgr);
   control_robots(t, dt);
@@ -167,6 +170,16 @@ void Pipeline::detect(const cv::Mat& gray, double t) {
 }
 
 // Step 3.
+void Pipeline::refine_corners(const cv::Mat& gray) {
+  if (!params_.refine.enabled) return;
+  for (auto& d : out_.detections)
+    for (std::size_t i = 0; i < mounts_.size(); ++i)
+      if (mounts_[i].id == d.id) {
+        calibration::refine_tag_corners(gray, patterns_[i], d.corners, params_.refine);
+        break;
+      }
+}
+
 void Pipeline::observe(double t) {
   const std::size_t n = robots_.size();
   out_.tags = observe_tags(out_.detections, camera_, mounts_, params_.tags);

@@ -46,6 +46,9 @@ void read_pipeline_params(const YAML::Node& node, const std::string& key, const 
     p.detector.max_hamming = p.tags.max_hamming;  // libapriltag corrects as many bits as are accepted
     p.tags.min_decision_margin = r.non_negative("min_decision_margin", p.tags.min_decision_margin);
     p.tags.max_edge_rms = r.positive("max_edge_rms", p.tags.max_edge_rms);
+    p.refine.enabled = r.boolean("refine", p.refine.enabled);
+    p.refine.max_iterations = r.integer("refine_iterations", p.refine.max_iterations);
+    p.refine.max_shift = r.positive("refine_max_shift", p.refine.max_shift);
     r.done();
   }
   if (YAML::Node n = top.optional_node("roi")) {

@@ -11,8 +11,11 @@
 //      and, while a robot is lost, once every roi.lost_search_every frames at the windows'
 //      resolution: a lost robot stands still (its command is zero), so a small tag that
 //      decimation misses would be missed in every frame. No frame pays for a whole search.
-//   3. Detections become robot observations (tag_observations.hpp), which update the trackers;
-//      a robot not observed is predicted, and lost after tracker.lost_after.
+//   3. The corners of the robots' tags are refined by fitting each one's pattern to the pixels
+//      (calibration/tag_refine.hpp): libapriltag's own corners tilt small tags turned a few degrees
+//      off the pixel rows by up to half a degree. The detections become robot observations
+//      (tag_observations.hpp), which update the trackers; a robot not observed is predicted, and
+//      lost after tracker.lost_after.
 //   4. Obstacles: colour classes, the robots' bodies masked out at their estimates, blobs
 //      projected onto the planes of their classes' heights, into the obstacle grid.
 //   5. Per robot: the pose is predicted to the time its command takes effect (t + latency), the
@@ -30,6 +33,7 @@
 
 #include "smbc/calibration/camera_model.hpp"
 #include "smbc/calibration/tag_detector.hpp"
+#include "smbc/calibration/tag_refine.hpp"
 #include "smbc/control/controller.hpp"
 #include "smbc/core/grid.hpp"
 #include "smbc/core/ray_layout.hpp"
@@ -50,6 +54,7 @@ struct PipelineRobot {
 struct PipelineParams {
   calibration::TagDetectorParams detector;  // for whole frames (its quad_decimate: 2)
   TagFilter tags;
+  calibration::TagRefineParams refine;
   RoiParams roi;
   ObstacleParams obstacles;
   GridParams grid;
@@ -86,7 +91,7 @@ struct FrameOutput {
   bool whole_frame = false;        // searched whole (the first frame, or no regions of interest)
   std::vector<cv::Rect> windows;  // searched at full resolution
   std::vector<cv::Rect> bands;    // the sweeps' bands searched (periodic, then lost)
-  std::vector<calibration::TagDetection> detections;
+  std::vector<calibration::TagDetection> detections;  // robots' tags with their refined corners
   TagObservations tags;
   std::vector<ObstacleBlob> obstacles;
   core::OccupancyGrid grid;  // the obstacles of this frame, without the robots
@@ -112,6 +117,7 @@ class Pipeline {
 
  private:
   void detect(const cv::Mat& gray, double t);
+  void refine_corners(const cv::Mat& gray);
   void observe(double t);
   void find_obstacles_in(const cv::Mat& bgr);
   void control_robots(double t, double dt);
@@ -120,6 +126,7 @@ class Pipeline {
   PipelineParams params_;
   std::vector<PipelineRobot> robots_;
   std::vector<TagMount> mounts_;
+  std::vector<calibration::TagImage> patterns_;  // per robot, its tag's
   std::vector<double> bearings_;
   std::unique_ptr<calibration::TagDetector> whole_detector_, window_detector_;
   int sweep_overlap_px_ = 0;
