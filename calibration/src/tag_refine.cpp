@@ -26,28 +26,25 @@ constexpr double kConverged = 0.01;  // px
 // R(u - e) = 3 s^2 - 2 s^3, s = clamp((u - e)/b + 1/2, 0, 1); cell i spans [i, i + 1], so it weighs
 // R(u - i) - R(u - i - 1). With b <= 4 no other cell weighs anything.
 struct Ramp {
-  double w[5], du[5], db[5];
+  double w[5], du[5], db[5];  // of cells k-2 .. k+2; only first .. last are set
+  int first, last;            // the cells within half a ramp of u: the others weigh 0 and do not move
 };
-void ramp(double u, int k, double b, Ramp& r) {
-  double R[6], dR[6], bR[6];
-  for (int q = 0; q < 6; ++q) {
-    const double x = u - (k - 2 + q);
-    if (x <= -0.5 * b) {
-      R[q] = dR[q] = bR[q] = 0.0;
-    } else if (x >= 0.5 * b) {
-      R[q] = 1.0;
-      dR[q] = bR[q] = 0.0;
-    } else {
-      const double t = x / b + 0.5, k = 6.0 * t * (1.0 - t);
-      R[q] = t * t * (3.0 - 2.0 * t);
-      dR[q] = k / b;
-      bR[q] = -k * x / (b * b);
+inline void ramp(double u, int k, double inv_b, double half_b, Ramp& r) {
+  r.first = static_cast<int>(std::floor(u - half_b)) - k + 2;
+  r.last = static_cast<int>(std::floor(u + half_b)) - k + 2;
+  double R = 0.0, dR = 0.0, bR = 0.0;  // of the edge to the left of cell q
+  for (int q = r.first; q <= r.last + 1; ++q) {
+    // Clamped, the smoothstep's slope vanishes by itself.
+    const double x = u - (k - 2 + q), t = std::clamp(x * inv_b + 0.5, 0.0, 1.0);
+    const double Rn = t * t * (3.0 - 2.0 * t), dRn = 6.0 * t * (1.0 - t) * inv_b, bRn = -dRn * x * inv_b;
+    if (q > r.first) {
+      r.w[q - 1] = R - Rn;
+      r.du[q - 1] = dR - dRn;
+      r.db[q - 1] = bR - bRn;
     }
-  }
-  for (int q = 0; q < 5; ++q) {
-    r.w[q] = R[q] - R[q + 1];
-    r.du[q] = dR[q] - dR[q + 1];
-    r.db[q] = bR[q] - bR[q + 1];
+    R = Rn;
+    dR = dRn;
+    bR = bRn;
   }
 }
 
@@ -134,7 +131,7 @@ TagRefinement refine_tag_corners(const cv::Mat& gray, const TagImage& pattern, s
     Vec9 g = Vec9::Zero();
     double sse = 0.0;
     int n = 0;
-    const double b = th(8), contrast = th(7) - th(6);
+    const double inv_b = 1.0 / th(8), half_b = 0.5 * th(8), contrast = th(7) - th(6);
     for (int y = y0; y <= y1; ++y) {
       const std::uint8_t* row = gray.ptr<std::uint8_t>(y);
       const double py = y - c.y();
@@ -143,14 +140,13 @@ TagRefinement refine_tag_corners(const cv::Mat& gray, const TagImage& pattern, s
         const double u = th(0) * px + th(1) * py + th(2), v = th(3) * px + th(4) * py + th(5);
         if (!(u >= kInside && v >= kInside && u <= w - kInside && v <= w - kInside)) continue;
         const int ku = static_cast<int>(u), kv = static_cast<int>(v);
-        ramp(u, ku, b, ru);
-        ramp(v, kv, b, rv);
+        ramp(u, ku, inv_b, half_b, ru);
+        ramp(v, kv, inv_b, half_b, rv);
         double t = 0.0, tu = 0.0, tv = 0.0, tb = 0.0;
-        for (int q = 0; q < 5; ++q) {
-          if (rv.w[q] == 0.0 && rv.du[q] == 0.0) continue;
+        for (int q = rv.first; q <= rv.last; ++q) {
           const double* cr = &cells[static_cast<std::size_t>((kv + q) * pw + ku)];  // row kv-2+q, from ku-2
           double s = 0.0, su = 0.0, sb = 0.0;
-          for (int p = 0; p < 5; ++p) {
+          for (int p = ru.first; p <= ru.last; ++p) {
             s += cr[p] * ru.w[p];
             su += cr[p] * ru.du[p];
             sb += cr[p] * ru.db[p];
