@@ -32,7 +32,8 @@ TEST(PipelineConfig, EveryKeyReachesItsField) {
       "latency: 0.07\n"
       "walls: false\n"
       "scan_margin: 0.025\n"
-      "tags: {family: tag25h9, quad_decimate: 3, max_hamming: 0, min_decision_margin: 45, max_edge_rms: 0.004}\n"
+      "tags: {family: tag25h9, quad_decimate: 3, max_hamming: 0, min_decision_margin: 45, max_edge_rms: 0.004,\n"
+      "       refine: false, refine_iterations: 5, refine_max_shift: 0.25}\n"
       "roi: {enabled: false, full_frame_every: 12, lost_search_every: 4, margin: 0.05, pad_px: 2, quad_decimate: 1.5, upsample: 3}\n"
       "tracker: {sigma_xy: 0.003, sigma_yaw: 0.02, process_v: 0.1, process_omega: 0.5, gate_chi2: 9,\n"
       "          reinit_after: 5, lost_after: 0.8}\n"
@@ -48,6 +49,9 @@ TEST(PipelineConfig, EveryKeyReachesItsField) {
   EXPECT_EQ(p.detector.max_hamming, 0);  // the detector corrects no more bits than are accepted
   EXPECT_EQ(p.tags.min_decision_margin, 45.0);
   EXPECT_EQ(p.tags.max_edge_rms, 0.004);
+  EXPECT_FALSE(p.refine.enabled);
+  EXPECT_EQ(p.refine.max_iterations, 5);
+  EXPECT_EQ(p.refine.max_shift, 0.25);
   EXPECT_FALSE(p.roi.enabled);
   EXPECT_EQ(p.roi.full_frame_every, 12);
   EXPECT_EQ(p.roi.lost_search_every, 4);
