@@ -44,8 +44,10 @@ inline constexpr core::Names<TrackStatus, 3> kTrackStatusNames(
 inline std::string_view to_string(TrackStatus status) { return kTrackStatusNames.name(status); }
 
 struct TrackerParams {
-  double sigma_xy = 0.001;  // m, std of an observed tag position (measured: 0.4 mm RMS on rendered frames)
-  double sigma_yaw = 0.006; // rad, std of an observed yaw (measured: 0.3 deg RMS)
+  // Std of an observed tag position and yaw: a real camera's errors, above the rendered frames'
+  // (0.02-0.26 mm and 0.02-0.23 deg RMS with the corner fit; 0.4 mm and 0.3 deg without).
+  double sigma_xy = 0.001;  // m
+  double sigma_yaw = 0.006; // rad
   // m/s, std of the wheel-speed error: the position variance grows by process_v^2 * 1 s per second
   // driven (step 2).
   double process_v = 0.05;
