@@ -91,8 +91,8 @@ void BM_Pipeline(benchmark::State& state) { pipeline(state, true); }
 void BM_PipelineUnrefined(benchmark::State& state) { pipeline(state, false); }
 
 // The tag stage of the pipeline alone: the robots' windows at full resolution, enlarged `upsample`
-// times, and a whole frame at decimation 2 every 30 frames (its cost spread over them), as the
-// pipeline does while all are tracked.
+// times, and a whole frame at decimation 2 every 30 frames (its cost spread over them), then the
+// robots' corners fitted (calibration/tag_refine.hpp), as the pipeline does while all are tracked.
 void roi_detect(benchmark::State& state, int upsample) {
   const Scene s = scene_of(state);
   calibration::TagDetectorParams p;
@@ -101,6 +101,8 @@ void roi_detect(benchmark::State& state, int upsample) {
   const calibration::TagDetector windows(p);
   cv::Mat gray;
   cv::cvtColor(s.frame, gray, cv::COLOR_BGR2GRAY);
+  std::vector<calibration::TagImage> patterns;  // by id: the robots' ids are 0 .. robots - 1
+  for (int id = 0; id < state.range(2); ++id) patterns.push_back(calibration::tag_image(p.family, id));
   double found = 0.0;
   long frame = 0;
   for (auto _ : state) {
@@ -110,7 +112,11 @@ void roi_detect(benchmark::State& state, int upsample) {
                                                                r.look.tag.yaw, r.look.height}, {}));
     auto dets = vision::detect_in_windows(windows, gray, vision::merge_windows(std::move(rects)), upsample);
     if (frame++ % 30 == 0) vision::merge_detections(dets, whole.detect(gray));
-    for (const auto& d : dets) found += d.id < state.range(2);
+    for (auto& d : dets)
+      if (d.id < state.range(2)) {
+        calibration::refine_tag_corners(gray, patterns[static_cast<std::size_t>(d.id)], d.corners);
+        ++found;
+      }
   }
   state.counters["found"] = benchmark::Counter(found, benchmark::Counter::kAvgIterations);
 }
