@@ -1,11 +1,14 @@
 #include "smbc/control/perception.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <vector>
 
 #include "smbc/control/speed_governor.hpp"
+#include "smbc/core/angle.hpp"
 
 namespace smbc::control {
 
@@ -80,14 +83,80 @@ Vec2 attractive_force(const Vec2& position, const Vec2& goal, double k_att) {
   return k_att * to_goal.norm() * to_goal;  // k_att * d^2 * r_hat
 }
 
+namespace {
+
+// A hit that lies on the line through two others within a centimetre (and a tenth of their
+// distance): the three are on one straight wall.
+bool on_line(const Vec2& p, const Vec2& a, const Vec2& b) {
+  const Vec2 d = b - a;
+  const double len = d.norm();
+  const double off = std::abs(d.x() * (p.y() - a.y()) - d.y() * (p.x() - a.x())) / len;
+  return off <= 0.01 + 0.1 * len;
+}
+
+}  // namespace
+
 bool path_free(const Perception& in, double direction, double radius, double length) {
   // The hits in a frame whose +x points along `direction`: a straight line of curvature 0 there.
   const double rot = in.pose.yaw - direction;
+  const auto point = [&](const RangeReading& r) { return hit_point(RangeReading{r.bearing + rot, r.range, true}); };
+  const std::size_t n = in.ranges.size();
   for (const RangeReading& r : in.ranges) {
     // A hit further than length + radius cannot touch the path: skipped before its trigonometry.
     if (!valid_hit(r) || r.range > length + radius) continue;
-    const RangeReading turned{r.bearing + rot, r.range, true};
-    if (arc_free_distance(hit_point(turned), 0.0, radius) < length) return false;
+    if (arc_free_distance(point(r), 0.0, radius) < length) return false;
+  }
+  // Corners between rays: a right-angled corner whose two faces meet two neighbouring hits P1, P2
+  // lies on the circle on P1 P2 as diameter (Thales), on the robot's side, and no ray sees it. So
+  // that half circle is an obstacle too, for neighbours closer together than the body (a wider gap is a way through, which the
+  // rays themselves bound) and not on one straight wall with the hit before or after them (a wall
+  // would read about a fifth nearer between every two of its rays at 16 rays). Only for rays more
+  // than kDenseRays apart: nearer, the corner lies within 4.4 % of its range of the rays' readings,
+  // which the margins cover (BARN's 360-ray ring and 720-beam lidar are left as they were).
+  constexpr double kDenseRays = 5.0 * std::numbers::pi / 180.0;
+  if (n < 3) return true;
+  const double spacing = std::abs(core::wrap_angle(in.ranges[1].bearing - in.ranges[0].bearing));
+  if (spacing <= kDenseRays) return true;
+  const bool ring = std::abs(std::abs(core::wrap_angle(in.ranges[0].bearing - in.ranges[n - 1].bearing)) - spacing) <
+                    0.5 * spacing;
+  const auto at = [&](std::size_t i, int step) -> const RangeReading* {
+    const long j = static_cast<long>(i) + step;
+    if (j >= 0 && j < static_cast<long>(n)) return &in.ranges[static_cast<std::size_t>(j)];
+    return ring ? &in.ranges[static_cast<std::size_t>((j + static_cast<long>(n)) % static_cast<long>(n))] : nullptr;
+  };
+  for (std::size_t i = 0; i < n; ++i) {
+    const RangeReading* b = at(i, 1);
+    const RangeReading& a = in.ranges[i];
+    if (!b || !valid_hit(a) || !valid_hit(*b) || std::min(a.range, b->range) > length + 2.0 * radius) continue;
+    const Vec2 p1 = point(a), p2 = point(*b);
+    const double chord = (p2 - p1).norm();
+    if (chord > 2.0 * radius) continue;
+    const RangeReading* before = at(i, -1);
+    const RangeReading* after = at(i, 2);
+    const bool q0 = before && valid_hit(*before), q3 = after && valid_hit(*after);
+    const Vec2 p0 = q0 ? point(*before) : p1, p3 = q3 ? point(*after) : p2;
+    if ((q0 && on_line(p0, p1, p2)) || (q3 && on_line(p3, p1, p2))) continue;
+    const Vec2 m = 0.5 * (p1 + p2), half = 0.5 * (p2 - p1);
+    Vec2 out(-half.y(), half.x());  // toward the robot
+    if (out.dot(m) > 0.0) out = -out;
+    // With a further hit on each face the corner is where the faces' lines meet: in front of the
+    // chord a corner that sticks out; behind it an inside corner, which the two hits already bound;
+    // farther than a chord off, faces too nearly in line (a wall, read with noise) to hide anything.
+    if (q0 && q3) {
+      const Vec2 d1 = p1 - p0, d2 = p3 - p2;
+      const double cross = d1.x() * d2.y() - d1.y() * d2.x();
+      if (std::abs(cross) <= 1e-12) continue;
+      const Vec2 apex = p1 + ((p2 - p1).x() * d2.y() - (p2 - p1).y() * d2.x()) / cross * d1;
+      if ((apex - m).norm() <= chord && (apex - m).dot(out) > 0.0 && arc_free_distance(apex, 0.0, radius) < length)
+        return false;
+      continue;
+    }
+    // Without (a face seen by one ray) the apex is anywhere on the half circle facing the robot: three points of it, at 45,
+    // 90 and 135 degrees from P1, stand for it (between them it lies within 8 % of the half chord of one).
+    constexpr double kC = 0.70710678118654752;
+    const std::array<Vec2, 3> apexes{Vec2(m + out), Vec2(m + kC * (out - half)), Vec2(m + kC * (out + half))};
+    for (const Vec2& apex : apexes)
+      if (arc_free_distance(apex, 0.0, radius) < length) return false;
   }
   return true;
 }

@@ -88,6 +88,60 @@ TEST(Escape, PathFreeTestsABodyWideStraightPath) {
   EXPECT_FALSE(path_free(one.p, 0.5 + 0.1, kStop, 1.0));     // 0.04 m off it
 }
 
+// 16 rays (22.5 degrees apart) from a robot at the origin heading +x, reading `hit` at the given
+// bearings (degrees) and nothing elsewhere.
+std::vector<RangeReading> sparse_ring(std::vector<std::pair<double, double>> hits) {
+  std::vector<RangeReading> rays;
+  for (int k = 0; k < 16; ++k) {
+    const double deg = k * 22.5 - (k > 8 ? 360.0 : 0.0);
+    RangeReading r{deg * std::numbers::pi / 180.0, 0.8, false};
+    for (const auto& [b, range] : hits)
+      if (std::abs(b - deg) < 1e-9) r = {r.bearing, range, true};
+    rays.push_back(r);
+  }
+  return rays;
+}
+
+// The range along bearing `deg` to the line through a and b (robot frame), or 0.8 (a miss).
+double to_line(double deg, const Vec2& a, const Vec2& b) {
+  const Vec2 d(std::cos(deg * std::numbers::pi / 180.0), std::sin(deg * std::numbers::pi / 180.0)), e = b - a;
+  const double den = d.x() * e.y() - d.y() * e.x();
+  const double t = (a.x() * e.y() - a.y() * e.x()) / den;
+  return t > 0.0 ? t : 0.8;
+}
+
+// Corners between rays: two hits 0.145 m away at 45 and 67.5 degrees leave a body of 0.1 m a straight
+// path ahead, yet a right-angled corner through both can stand at 0.114 m on their bisector, 0.095 m
+// off the path (the spiral's camera run hit one so, in the escape). Such a gap blocks the path; a
+// straight wall read by the same two rays and the next does not; the same scan's rays 1 degree
+// apart are left as they were.
+TEST(Escape, PathFreeSeesACornerThatCouldStandBetweenTwoRays) {
+  const Scene gap(0, 0, 0, {3, 0}, sparse_ring({{45.0, 0.145}, {67.5, 0.145}}));
+  EXPECT_FALSE(path_free(gap.p, 0.0, 0.1, 0.3));
+  EXPECT_TRUE(path_free(gap.p, 0.0, 0.09, 0.3));  // the corner 0.095 m off: a thinner body passes
+
+  // The corner itself, with a further hit on each face: the faces' lines meet there.
+  const Vec2 c = 0.114 * Vec2(std::cos(56.25 * std::numbers::pi / 180.0), std::sin(56.25 * std::numbers::pi / 180.0));
+  const Vec2 p1 = 0.145 * Vec2(std::cos(std::numbers::pi / 4.0), std::sin(std::numbers::pi / 4.0));
+  const Vec2 p2 = 0.145 * Vec2(std::cos(3.0 * std::numbers::pi / 8.0), std::sin(3.0 * std::numbers::pi / 8.0));
+  const Scene corner(0, 0, 0, {3, 0},
+                     sparse_ring({{22.5, to_line(22.5, c, p1)}, {45.0, 0.145}, {67.5, 0.145}, {90.0, to_line(90.0, c, p2)}}));
+  EXPECT_FALSE(path_free(corner.p, 0.0, 0.1, 0.3));
+
+  // A wall along the path 0.105 m to the left, read by every ray that meets it: free.
+  std::vector<std::pair<double, double>> wall;
+  for (double deg = 22.5; deg < 180.0; deg += 22.5) wall.push_back({deg, 0.105 / std::sin(deg * std::numbers::pi / 180.0)});
+  const Scene flat(0, 0, 0, {3, 0}, sparse_ring(wall));
+  EXPECT_TRUE(path_free(flat.p, 0.0, 0.1, 0.3));
+
+  std::vector<RangeReading> dense;
+  for (int k = 0; k < 360; ++k) dense.push_back({k * std::numbers::pi / 180.0, 0.8, false});
+  dense[45] = {dense[45].bearing, 0.145, true};
+  dense[46] = {dense[46].bearing, 0.145, true};
+  const Scene fine(0, 0, 0, {3, 0}, dense);
+  EXPECT_TRUE(path_free(fine.p, 0.0, 0.1, 0.3));
+}
+
 TEST(Escape, GoalPathFreeLooksTowardTheGoal) {
   // The robot heads +x; the goal to its left: a hit ahead is beside that path, one to the left on it.
   const Scene ahead(0, 0, 0, {0, 3}, {{0.0, 0.5, true}});

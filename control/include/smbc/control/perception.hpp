@@ -65,8 +65,11 @@ struct Perception {
 };
 
 // A disc of radius `radius` driven straight along `direction` (world frame, rad) meets no hit of the
-// scan within `length`. The scan query of the layers that pick a heading (escape.hpp,
-// time_to_collision.hpp).
+// scan within `length`, nor a corner that could stand unseen between two neighbouring hits of a
+// sparse scan (rays more than 5 degrees apart): where the faces' lines through a further hit on
+// each side meet in front of the two, or, with a face seen by one ray only, anywhere on the half
+// circle on the two facing the robot (a right angle's apex, Thales). The scan query of the layers
+// that pick a heading (escape.hpp, time_to_collision.hpp).
 bool path_free(const Perception& in, double direction, double radius, double length);
 
 }  // namespace smbc::control

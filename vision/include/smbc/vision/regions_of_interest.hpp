@@ -38,7 +38,7 @@ struct RoiParams {
   // resolution is swept once in this many: a robot missing from the table must not make any frame
   // as slow as that (90 ms at 720p)
   int lost_search_every = 10;
-  double margin = 0.03;       // m, added to each side of the tag square on its plane (step 1)
+  double margin = 0.02;       // m, added to each side of the tag square on its plane (step 1)
   int pad_px = 3;             // px, added to each side of the window
   double quad_decimate = 1.0; // libapriltag's decimation inside windows
   int upsample = 2;           // 1..4, windows are enlarged this many times before detection (step 3)
