@@ -7,7 +7,7 @@
 //     scan_margin: 0.01             # m, scans' hits reach the controller this much shorter
 //     tags: {family: tag36h11, quad_decimate: 2, max_hamming: 1, min_decision_margin: 20,
 //            max_edge_rms: 0.01, refine: true, refine_iterations: 2, refine_max_shift: 0.5}
-//     roi: {enabled: true, full_frame_every: 30, lost_search_every: 10, margin: 0.02, pad_px: 3,
+//     roi: {enabled: true, full_frame_every: 30, lost_search_every: 10, margin: 0.02, pad_px: 2,
 //           quad_decimate: 1, upsample: 2}
 //     tracker: {sigma_xy: 0.001, sigma_yaw: 0.006, process_v: 0.05, process_omega: 0.3,
 //               gate_chi2: 16.27, reinit_after: 3, lost_after: 0.5}

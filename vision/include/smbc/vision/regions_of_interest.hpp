@@ -39,7 +39,7 @@ struct RoiParams {
   // as slow as that (90 ms at 720p)
   int lost_search_every = 10;
   double margin = 0.02;       // m, added to each side of the tag square on its plane (step 1)
-  int pad_px = 3;             // px, added to each side of the window
+  int pad_px = 2;             // px, added to each side of the window
   double quad_decimate = 1.0; // libapriltag's decimation inside windows
   int upsample = 2;           // 1..4, windows are enlarged this many times before detection (step 3)
 };
