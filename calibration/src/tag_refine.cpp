@@ -116,7 +116,7 @@ TagRefinement refine_tag_corners(const cv::Mat& gray, const TagImage& pattern, s
   th(6) = lo;
   th(7) = hi;
   auto cells_per_px = [](const Vec9& p) { return std::sqrt(std::abs(p(0) * p(4) - p(1) * p(3))); };
-  th(8) = 1.5 * cells_per_px(th);  // a standard deviation of 0.34 px
+  th(8) = std::clamp(1.5 * cells_per_px(th), 0.05, kMaxBlur);  // a standard deviation of 0.34 px
   auto corners_of = [&](const Vec9& p, std::array<Eigen::Vector2d, 4>& out) {
     Eigen::Matrix2d m;
     m << p(0), p(1), p(3), p(4);

@@ -148,6 +148,12 @@ TEST(TagRefine, RefusesAFlatPatchAFarStartAndOtherImageTypesLeavingTheCorners) {
   tag.gray.convertTo(wide, CV_16U, 257.0);
   EXPECT_TRUE(unchanged(wide, tag.corners));
   EXPECT_TRUE(unchanged(tag.gray, tag.corners, {.enabled = false}));
+  // A tag of 3 px, its cells under half a pixel: the blur's start is clamped, nothing is read
+  // outside the pattern (the sanitizers' build checks), and whatever it gives stays near.
+  const DrawnTag tiny = draw_tag(pattern, {19.5, 19.5}, 0.3, 0.3);
+  auto small = tiny.corners;
+  calibration::refine_tag_corners(tiny.gray, pattern, small);
+  EXPECT_LT(corner_rms(small, tiny.corners), 0.5);
   auto corners = tag.corners;
   EXPECT_TRUE(calibration::refine_tag_corners(tag.gray, pattern, corners).refined);
 }
