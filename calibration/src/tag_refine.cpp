@@ -4,6 +4,7 @@
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -84,16 +85,20 @@ TagRefinement refine_tag_corners(const cv::Mat& gray, const TagImage& pattern, s
   const Eigen::Matrix<double, 3, 2> rows = ata.ldlt().solve(atb);  // column r: row r of [M m]
   Vec9 th;
   th << rows(0, 0), rows(1, 0), rows(2, 0), rows(0, 1), rows(1, 1), rows(2, 1), 0.0, 0.0, 0.0;
+  auto cells_per_px = [](const Vec9& p) { return std::sqrt(std::abs(p(0) * p(4) - p(1) * p(3))); };
+  // The pixel where the map p puts the pattern's point uv (step 1 inverted).
+  auto pixel_of = [&](const Vec9& p, const Eigen::Vector2d& uv) {
+    Eigen::Matrix2d m;
+    m << p(0), p(1), p(3), p(4);
+    return Eigen::Vector2d(c + m.inverse() * (uv - Eigen::Vector2d(p(2), p(5))));
+  };
+  if (!(cells_per_px(th) > 0.0)) return result;
   // The pixels that can be fitted: the box of the pattern's outline as the start maps it, and a
   // pixel more for the steps.
-  Eigen::Matrix2d m0;
-  m0 << th(0), th(1), th(3), th(4);
-  if (!(std::abs(m0.determinant()) > 0.0)) return result;
-  const Eigen::Matrix2d m0i = m0.inverse();
-  double xmin = INFINITY, xmax = -INFINITY, ymin = INFINITY, ymax = -INFINITY;
+  double xmin = std::numeric_limits<double>::infinity(), xmax = -xmin, ymin = xmin, ymax = -xmin;
   for (const double u : {0.0, double(w)})
     for (const double v : {0.0, double(w)}) {
-      const Eigen::Vector2d p = c + m0i * (Eigen::Vector2d(u, v) - Eigen::Vector2d(th(2), th(5)));
+      const Eigen::Vector2d p = pixel_of(th, {u, v});
       xmin = std::min(xmin, p.x());
       xmax = std::max(xmax, p.x());
       ymin = std::min(ymin, p.y());
@@ -115,16 +120,9 @@ TagRefinement refine_tag_corners(const cv::Mat& gray, const TagImage& pattern, s
   if (hi - lo < kMinContrast) return result;
   th(6) = lo;
   th(7) = hi;
-  auto cells_per_px = [](const Vec9& p) { return std::sqrt(std::abs(p(0) * p(4) - p(1) * p(3))); };
   th(8) = std::clamp(1.5 * cells_per_px(th), 0.05, kMaxBlur);  // a standard deviation of 0.34 px
-  auto corners_of = [&](const Vec9& p, std::array<Eigen::Vector2d, 4>& out) {
-    Eigen::Matrix2d m;
-    m << p(0), p(1), p(3), p(4);
-    const Eigen::Matrix2d mi = m.inverse();
-    for (int k = 0; k < 4; ++k) out[static_cast<std::size_t>(k)] = c + mi * (square[k] - Eigen::Vector2d(p(2), p(5)));
-  };
 
-  std::array<Eigen::Vector2d, 4> fitted = corners, next;
+  std::array<Eigen::Vector2d, 4> fitted = corners;
   Ramp ru, rv;
   for (int it = 0; it < params.max_iterations; ++it) {
     Mat9 h = Mat9::Zero();
@@ -183,10 +181,12 @@ TagRefinement refine_tag_corners(const cv::Mat& gray, const TagImage& pattern, s
     th += step;
     th(8) = std::clamp(th(8), 0.05, kMaxBlur);
     if (!(cells_per_px(th) > 0.0)) return result;
-    corners_of(th, next);
     double moved = 0.0;
-    for (int k = 0; k < 4; ++k) moved = std::max(moved, (next[k] - fitted[k]).norm());
-    fitted = next;
+    for (int k = 0; k < 4; ++k) {
+      const Eigen::Vector2d next = pixel_of(th, square[k]);
+      moved = std::max(moved, (next - fitted[k]).norm());
+      fitted[k] = next;
+    }
     if (!(moved >= kConverged)) break;
   }
   const double cell = 1.0 / cells_per_px(th);

@@ -1,7 +1,6 @@
 #include "smbc/control/perception.hpp"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -94,69 +93,74 @@ bool on_line(const Vec2& p, const Vec2& a, const Vec2& b) {
   return off <= 0.01 + 0.1 * len;
 }
 
+// Whether a disc of `radius` driven `length` along +x meets a corner that could stand unseen between
+// the neighbouring hits p1, p2 (closer together than the body, not in line with p0 or p3), p0 and p3
+// the hits before and after them, if those rays hit.
+bool corner_blocks(const Vec2* p0, const Vec2& p1, const Vec2& p2, const Vec2* p3, double radius, double length) {
+  if ((p0 && on_line(*p0, p1, p2)) || (p3 && on_line(*p3, p1, p2))) return false;
+  const Vec2 m = 0.5 * (p1 + p2), half = 0.5 * (p2 - p1);
+  Vec2 out(-half.y(), half.x());  // toward the robot
+  if (out.dot(m) > 0.0) out = -out;
+  // With a further hit on each face the corner is where the faces' lines meet: in front of the
+  // chord a corner that sticks out; behind it an inside corner, which the two hits already bound;
+  // farther than a chord off, faces too nearly in line (a wall, read with noise) to hide anything.
+  if (p0 && p3) {
+    const Vec2 d1 = p1 - *p0, d2 = *p3 - p2;
+    const double cross = d1.x() * d2.y() - d1.y() * d2.x();
+    if (std::abs(cross) <= 1e-12) return false;
+    const Vec2 apex = p1 + ((p2 - p1).x() * d2.y() - (p2 - p1).y() * d2.x()) / cross * d1;
+    return (apex - m).norm() <= 2.0 * half.norm() && (apex - m).dot(out) > 0.0 &&
+           arc_free_distance(apex, 0.0, radius) < length;
+  }
+  // A face seen by one ray only: the apex of a right angle is anywhere on the half circle on p1 p2
+  // facing the robot (Thales); three points of it, at 45, 90 and 135 degrees from p1, stand for it
+  // (between them it lies within 8 % of the half chord of one).
+  constexpr double kC = 0.70710678118654752;
+  for (const Vec2& apex : {Vec2(m + out), Vec2(m + kC * (out - half)), Vec2(m + kC * (out + half))})
+    if (arc_free_distance(apex, 0.0, radius) < length) return true;
+  return false;
+}
+
 }  // namespace
 
 bool path_free(const Perception& in, double direction, double radius, double length) {
   // The hits in a frame whose +x points along `direction`: a straight line of curvature 0 there.
   const double rot = in.pose.yaw - direction;
   const auto point = [&](const RangeReading& r) { return hit_point(RangeReading{r.bearing + rot, r.range, true}); };
-  const std::size_t n = in.ranges.size();
   for (const RangeReading& r : in.ranges) {
     // A hit further than length + radius cannot touch the path: skipped before its trigonometry.
     if (!valid_hit(r) || r.range > length + radius) continue;
     if (arc_free_distance(point(r), 0.0, radius) < length) return false;
   }
-  // Corners between rays: a right-angled corner whose two faces meet two neighbouring hits P1, P2
-  // lies on the circle on P1 P2 as diameter (Thales), on the robot's side, and no ray sees it. So
-  // that half circle is an obstacle too, for neighbours closer together than the body (a wider gap is a way through, which the
-  // rays themselves bound) and not on one straight wall with the hit before or after them (a wall
-  // would read about a fifth nearer between every two of its rays at 16 rays). Only for rays more
-  // than kDenseRays apart: nearer, the corner lies within 4.4 % of its range of the rays' readings,
-  // which the margins cover (BARN's 360-ray ring and 720-beam lidar are left as they were).
+  // Corners between rays (corner_blocks), for neighbours closer together than the body: a wider gap
+  // is a way through, which the rays themselves bound. Only for rays more than kDenseRays apart:
+  // nearer, a corner lies within 4.4 % of its range of the rays' readings, which the margins cover
+  // (BARN's 360-ray ring and 720-beam lidar are left as they were).
   constexpr double kDenseRays = 5.0 * std::numbers::pi / 180.0;
+  const std::size_t n = in.ranges.size();
   if (n < 3) return true;
   const double spacing = std::abs(core::wrap_angle(in.ranges[1].bearing - in.ranges[0].bearing));
   if (spacing <= kDenseRays) return true;
   const bool ring = std::abs(std::abs(core::wrap_angle(in.ranges[0].bearing - in.ranges[n - 1].bearing)) - spacing) <
                     0.5 * spacing;
-  const auto at = [&](std::size_t i, int step) -> const RangeReading* {
-    const long j = static_cast<long>(i) + step;
-    if (j >= 0 && j < static_cast<long>(n)) return &in.ranges[static_cast<std::size_t>(j)];
-    return ring ? &in.ranges[static_cast<std::size_t>((j + static_cast<long>(n)) % static_cast<long>(n))] : nullptr;
+  // The hit `step` rays from ray i (round the ring if it is one), or none.
+  const auto hit_at = [&](std::size_t i, long step) -> const RangeReading* {
+    long j = static_cast<long>(i) + step;
+    if (ring) j = (j + static_cast<long>(n)) % static_cast<long>(n);
+    if (j < 0 || j >= static_cast<long>(n)) return nullptr;
+    const RangeReading& r = in.ranges[static_cast<std::size_t>(j)];
+    return valid_hit(r) ? &r : nullptr;
   };
   for (std::size_t i = 0; i < n; ++i) {
-    const RangeReading* b = at(i, 1);
-    const RangeReading& a = in.ranges[i];
-    if (!b || !valid_hit(a) || !valid_hit(*b) || std::min(a.range, b->range) > length + 2.0 * radius) continue;
-    const Vec2 p1 = point(a), p2 = point(*b);
-    const double chord = (p2 - p1).norm();
-    if (chord > 2.0 * radius) continue;
-    const RangeReading* before = at(i, -1);
-    const RangeReading* after = at(i, 2);
-    const bool q0 = before && valid_hit(*before), q3 = after && valid_hit(*after);
-    const Vec2 p0 = q0 ? point(*before) : p1, p3 = q3 ? point(*after) : p2;
-    if ((q0 && on_line(p0, p1, p2)) || (q3 && on_line(p3, p1, p2))) continue;
-    const Vec2 m = 0.5 * (p1 + p2), half = 0.5 * (p2 - p1);
-    Vec2 out(-half.y(), half.x());  // toward the robot
-    if (out.dot(m) > 0.0) out = -out;
-    // With a further hit on each face the corner is where the faces' lines meet: in front of the
-    // chord a corner that sticks out; behind it an inside corner, which the two hits already bound;
-    // farther than a chord off, faces too nearly in line (a wall, read with noise) to hide anything.
-    if (q0 && q3) {
-      const Vec2 d1 = p1 - p0, d2 = p3 - p2;
-      const double cross = d1.x() * d2.y() - d1.y() * d2.x();
-      if (std::abs(cross) <= 1e-12) continue;
-      const Vec2 apex = p1 + ((p2 - p1).x() * d2.y() - (p2 - p1).y() * d2.x()) / cross * d1;
-      if ((apex - m).norm() <= chord && (apex - m).dot(out) > 0.0 && arc_free_distance(apex, 0.0, radius) < length)
-        return false;
-      continue;
-    }
-    // Without (a face seen by one ray) the apex is anywhere on the half circle facing the robot: three points of it, at 45,
-    // 90 and 135 degrees from P1, stand for it (between them it lies within 8 % of the half chord of one).
-    constexpr double kC = 0.70710678118654752;
-    const std::array<Vec2, 3> apexes{Vec2(m + out), Vec2(m + kC * (out - half)), Vec2(m + kC * (out + half))};
-    for (const Vec2& apex : apexes)
-      if (arc_free_distance(apex, 0.0, radius) < length) return false;
+    const RangeReading* a = hit_at(i, 0);
+    const RangeReading* b = hit_at(i, 1);
+    if (!a || !b || std::min(a->range, b->range) > length + 2.0 * radius) continue;
+    const Vec2 p1 = point(*a), p2 = point(*b);
+    if ((p2 - p1).norm() > 2.0 * radius) continue;
+    const RangeReading* before = hit_at(i, -1);
+    const RangeReading* after = hit_at(i, 2);
+    const Vec2 p0 = before ? point(*before) : p1, p3 = after ? point(*after) : p2;
+    if (corner_blocks(before ? &p0 : nullptr, p1, p2, after ? &p3 : nullptr, radius, length)) return false;
   }
   return true;
 }
