@@ -37,7 +37,8 @@ TEST(RegionsOfInterest, SearchWindowHoldsTheTagWithItsMarginAndIsClippedToTheIma
     const auto px = *cam.project(c);
     EXPECT_TRUE(w.contains(cv::Point(static_cast<int>(px.x()), static_cast<int>(px.y()))));
   }
-  // Not much more: 0.14 m is about 105 px here (at 45 degrees, 150), plus 2 * 3 px of padding.
+  // Not much more: the grown square (0.12 m with the defaults) is about 90 px here (at 45 degrees,
+  // 128), plus 2 * pad_px of padding.
   EXPECT_LT(w.width, 180);
   // A robot at the image's edge gets a clipped window; one far outside, none.
   const auto& k = cam.intrinsics();
