@@ -95,6 +95,14 @@ void validate(const ControllerParams& p, const RobotConfig& r) {
   non_negative("ttc.pass_bias", core::rad_to_deg(p.ttc.pass_bias));
   non_negative("ttc.hysteresis", core::rad_to_deg(p.ttc.hysteresis));
   non_negative("ttc.margin", p.ttc.margin);
+  positive("route.cell", p.route.cell);
+  require(std::isfinite(p.route.extent) && p.route.extent >= 4.0 * p.route.cell && p.route.extent / p.route.cell <= 4096.0,
+          "route.extent", "must be 4 to 4096 cells (route.cell) wide", p.route.extent);
+  non_negative("route.margin", p.route.margin);
+  positive("route.lookahead", p.route.lookahead);
+  positive("route.clearance", p.route.clearance);
+  non_negative("route.clearance_cost", p.route.clearance_cost);
+  non_negative("route.replan_period", p.route.replan_period);
   positive("motion.lookahead", p.motion.lookahead);
   positive("motion.max_ref_error", p.motion.max_ref_error);
 }
@@ -114,6 +122,7 @@ ControllerParams effective(ControllerParams p) {
     p.governor.enabled = false;
     p.escape.enabled = false;
     p.ttc.enabled = false;
+    p.route.enabled = false;
   }
   return p;
 }
@@ -134,6 +143,7 @@ Controller::Controller(const ControllerParams& params, const RobotConfig& robot)
     add_layer(std::make_unique<ObstacleAvoidance>(params_.oa));
     add_layer(std::make_unique<DriveToGoal>(params_.dtg));
   }
+  if (params_.route.enabled) route_.emplace(params_.route, robot_.body_radius, stop_distance(params_.oa, robot_));
   outputs_.resize(layers_.size());
   weights_.resize(layers_.size());
   ray_scratch_.reserve(2 * kReservedRays);
@@ -191,12 +201,13 @@ ControlOutput Controller::compute(const ControlInput& in, const WheelSpeeds& app
   const Vec2 to_goal = in.goal - in.pose.position();
   const double goal_distance = to_goal.norm();
   ray_scratch_.resize(std::max(ray_scratch_.size(), 2 * in.ranges.size()));
-  const Perception per{in.t, in.dt, in.pose, in.goal, robot_,
+  Perception per{in.t, in.dt, in.pose, in.goal, robot_,
                        obstacle_force(in.ranges, in.pose.yaw, params_.k_rep,
                                       obstacle_filter(params_, robot_, goal_distance), ray_scratch_),
                        in.ranges,
                        body_velocity(applied, robot_.axle_length).v * Vec2(std::cos(in.pose.yaw), std::sin(in.pose.yaw)),
                        in.movers};
+  if (route_) per.waypoint = route_->update(per);
   out.trace.f_obs = per.obstacles.force.norm();
   if (out.trace.f_obs > 0.0) out.trace.f_obs_dir = std::atan2(per.obstacles.force.y(), per.obstacles.force.x());
   if (goal_distance > 0.0) out.trace.f_atr_dir = std::atan2(to_goal.y(), to_goal.x());

@@ -15,7 +15,7 @@ GoalErrors goal_errors(const Pose2& pose, const Vec2& goal, double k_att) {
 }
 
 BehaviourOutput DriveToGoal::step(const Perception& in) {
-  const GoalErrors g = goal_errors(in.pose, in.goal, params_.k_att);
+  const GoalErrors g = goal_errors(in.pose, in.aim(), params_.k_att);
   // Eq. 20, b = 1 (eq. 18: G_dot = u).
   const double u_r = behaviour_smc_step(r_, g.e_r, params_.d_r, in.dt);
   const double u_phi = behaviour_smc_step(phi_, g.e_phi, params_.d_phi, in.dt);

@@ -36,7 +36,7 @@ BehaviourOutput ObstacleAvoidance::step(const Perception& in) {
     } else {
       // Dead ahead: keep the obstacle on the side that leaves the robot turned toward the goal.
       // s = +1 puts the obstacle on the right, i.e. turns the robot left of theta_obs.
-      const Vec2 g = in.goal - in.pose.position();
+      const Vec2 g = in.aim() - in.pose.position();
       side_ = core::wrap_angle(std::atan2(g.y(), g.x()) - theta_obs) >= 0.0 ? 1 : -1;
     }
   }

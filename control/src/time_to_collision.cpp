@@ -33,7 +33,7 @@ BehaviourOutput TimeToCollision::step(const Perception& in) {
     side_ = 0;
     return {};
   }
-  const Vec2 to_goal = in.goal - in.pose.position();
+  const Vec2 to_goal = in.aim() - in.pose.position();
   const double goal_bearing = std::atan2(to_goal.y(), to_goal.x());
   const auto at = [&](double heading) -> Vec2 { return cruise_ * Vec2(std::cos(heading), std::sin(heading)); };
   // Step 2.

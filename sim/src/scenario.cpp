@@ -178,6 +178,13 @@ constexpr std::pair<std::string_view, std::string_view> kControllerKeys[] = {
     {"ttc.pass_bias", "ttc_pass_bias_deg"},
     {"ttc.hysteresis", "ttc_hysteresis_deg"},
     {"ttc.margin", "ttc_margin"},
+    {"route.cell", "route_cell"},
+    {"route.extent", "route_extent"},
+    {"route.margin", "route_margin"},
+    {"route.lookahead", "route_lookahead"},
+    {"route.clearance", "route_clearance"},
+    {"route.clearance_cost", "route_clearance_cost"},
+    {"route.replan_period", "route_replan_period"},
     {"motion.d_r", "motion_d_r"},
     {"motion.d_phi", "motion_d_phi"},
     {"motion.lookahead", "lookahead"},
@@ -242,6 +249,14 @@ control::ControllerParams read_controller_params(core::MapReader& r, control::Co
   p.ttc.pass_bias = core::deg_to_rad(r.non_negative("ttc_pass_bias_deg", core::rad_to_deg(p.ttc.pass_bias)));
   p.ttc.hysteresis = core::deg_to_rad(r.non_negative("ttc_hysteresis_deg", core::rad_to_deg(p.ttc.hysteresis)));
   p.ttc.margin = r.non_negative("ttc_margin", p.ttc.margin);
+  p.route.enabled = r.boolean("route", p.route.enabled);
+  p.route.cell = r.positive("route_cell", p.route.cell);
+  p.route.extent = r.positive("route_extent", p.route.extent);
+  p.route.margin = r.non_negative("route_margin", p.route.margin);
+  p.route.lookahead = r.positive("route_lookahead", p.route.lookahead);
+  p.route.clearance = r.positive("route_clearance", p.route.clearance);
+  p.route.clearance_cost = r.non_negative("route_clearance_cost", p.route.clearance_cost);
+  p.route.replan_period = r.non_negative("route_replan_period", p.route.replan_period);
   p.motion.d_r = r.non_negative("motion_d_r", p.motion.d_r);
   p.motion.d_phi = r.non_negative("motion_d_phi", p.motion.d_phi);
   p.motion.lookahead = r.positive("lookahead", p.motion.lookahead);
@@ -314,6 +329,14 @@ std::string robots_yaml(const Scenario& sc, const YAML::Node& vision) {
   deg(out, "ttc_pass_bias_deg", c.ttc.pass_bias);
   deg(out, "ttc_hysteresis_deg", c.ttc.hysteresis);
   num(out, "ttc_margin", c.ttc.margin);
+  out << YAML::Key << "route" << YAML::Value << c.route.enabled;
+  num(out, "route_cell", c.route.cell);
+  num(out, "route_extent", c.route.extent);
+  num(out, "route_margin", c.route.margin);
+  num(out, "route_lookahead", c.route.lookahead);
+  num(out, "route_clearance", c.route.clearance);
+  num(out, "route_clearance_cost", c.route.clearance_cost);
+  num(out, "route_replan_period", c.route.replan_period);
   num(out, "motion_d_r", c.motion.d_r);
   num(out, "motion_d_phi", c.motion.d_phi);
   num(out, "lookahead", c.motion.lookahead);

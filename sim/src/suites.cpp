@@ -2,12 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <numbers>
-#include <queue>
 #include <random>
 #include <stdexcept>
 #include <string>
+
+#include "smbc/core/grid_search.hpp"
 
 namespace smbc::sim {
 
@@ -150,30 +150,11 @@ std::optional<double> shortest_path_length(const World& world, Vec2 start, Vec2 
     return f == 1;
   };
   const int from = index_of(start), to = index_of(goal);
-  std::vector<double> dist(free.size(), std::numeric_limits<double>::infinity());
-  using Item = std::pair<double, int>;
-  std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
-  dist[static_cast<std::size_t>(from)] = 0.0;
-  open.push({0.0, from});
-  while (!open.empty()) {
-    const auto [d, id] = open.top();
-    open.pop();
-    if (d > dist[static_cast<std::size_t>(id)]) continue;
-    if (id == to) return d + (start - centre(from % nx, from / nx)).norm() + (goal - centre(to % nx, to / nx)).norm();
-    const int i = id % nx, j = id / nx;
-    for (int di = -1; di <= 1; ++di)
-      for (int dj = -1; dj <= 1; ++dj) {
-        if ((di == 0 && dj == 0) || i + di < 0 || i + di >= nx || j + dj < 0 || j + dj >= ny) continue;
-        const int next = (j + dj) * nx + (i + di);
-        if (!is_free(next)) continue;
-        const double nd = d + cell * std::hypot(di, dj);
-        if (nd < dist[static_cast<std::size_t>(next)]) {
-          dist[static_cast<std::size_t>(next)] = nd;
-          open.push({nd, next});
-        }
-      }
-  }
-  return std::nullopt;
+  core::GridSearch search(nx, ny);
+  search.run(from, cell, [&](int id) { return is_free(id) ? 1.0 : core::GridSearch::kInf; }, to);
+  const double d = search.distance(to);
+  if (!std::isfinite(d)) return std::nullopt;
+  return d + (start - centre(from % nx, from / nx)).norm() + (goal - centre(to % nx, to / nx)).norm();
 }
 
 std::vector<SuiteEpisode> make_suite(Suite suite, int count, std::uint64_t seed) {

@@ -291,6 +291,7 @@ TEST(Controller, StepDoesNotAllocate) {
     p.nearest_obstacle = run == 3;
     p.nearest_fade = 0.1;
     p.escape.enabled = true;  // smc only
+    p.route.enabled = true;   // smc only: its memory is allocated here, not per step
     Controller c(p, {});
     std::vector<RangeReading> rays(16);
     for (int i = 0; i < 16; ++i) rays[i] = {i * M_PI / 8, 0.2 + 0.03 * i, i % 3 != 0};

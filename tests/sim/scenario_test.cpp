@@ -460,6 +460,9 @@ TEST(ScenarioErrors, ControllerLimitsAreReportedUnderTheFileKey) {
       {"{ttc_horizon: 0}", "'controller.ttc_horizon'"},
       {"{escape_stall_time: 70}", "'controller.escape_stall_time'"},  // beyond the return test's 64 s trail
       {"{ttc_hysteresis_deg: -5}", "'controller.ttc_hysteresis_deg'"},
+      {"{route_lookahead: 0}", "'controller.route_lookahead'"},
+      {"{route_extent: 0.1}", "'controller.route_extent'"},  // under 4 cells of 0.05 m
+      {"{route_cell: 0.001}", "'controller.route_extent'"},  // 16 m of 1 mm cells: over 4096 a side
   };
   TempDir tmp;
   for (const auto& [controller, key] : cases) {

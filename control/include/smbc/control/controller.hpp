@@ -20,6 +20,7 @@
 #include "smbc/control/escape.hpp"
 #include "smbc/control/motion_controller.hpp"
 #include "smbc/control/obstacle_avoidance.hpp"
+#include "smbc/control/route.hpp"
 #include "smbc/control/speed_governor.hpp"
 #include "smbc/control/time_to_collision.hpp"
 #include "smbc/control/velocity_profile.hpp"
@@ -73,6 +74,9 @@ struct ControllerParams {
   // Not in the paper (smc only, on by default): steering by the moving obstacles' velocities
   // (time_to_collision.hpp), above everything else. Without movers it claims nothing.
   TimeToCollisionParams ttc;
+  // Not in the paper (smc only): an obstacle memory and a route over it, whose waypoint DTG and
+  // the time-to-collision layer steer to (route.hpp).
+  RouteParams route;
   MotionControllerParams motion;
 };
 
@@ -176,6 +180,7 @@ class Controller {
   std::size_t oa_layer_ = kNoLayer;                 // index of the "oa" layer, for the legacy columns
   std::size_t dtg_layer_ = kNoLayer;                // index of the "dtg" layer
   MotionController motion_;
+  std::optional<Route> route_;  // when params_.route.enabled; kept over lost poses (world frame)
   std::optional<double> t_start_;
   bool reached_ = false;
 };

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <limits>
+#include <optional>
 #include <span>
 
 #include "smbc/control/types.hpp"
@@ -62,6 +63,10 @@ struct Perception {
   std::span<const RangeReading> ranges;  // the scan eq. 9 was built from, for layers that need the rays
   Vec2 velocity = Vec2::Zero();          // m/s, world frame, of the wheel speeds run over the last period
   std::span<const MovingDisc> movers;    // moving obstacles and other robots with their velocities
+  std::optional<Vec2> waypoint = std::nullopt;  // the route's (route.hpp), when it has one
+
+  // Where drive-to-goal and the time-to-collision layer steer: the route's waypoint, else the goal.
+  Vec2 aim() const { return waypoint.value_or(goal); }
 };
 
 // A disc of radius `radius` driven straight along `direction` (world frame, rad) meets no hit of the
