@@ -15,13 +15,6 @@ Route::Route(const RouteParams& params, double body_radius, double stop_range)
   search_.resize(n_, n_);
 }
 
-void Route::reset() {
-  placed_ = false;
-  planned_ = false;
-  changed_ = false;
-  goal_cell_ = -1;
-}
-
 int Route::index_of(Vec2 p) const {
   const double c = std::floor((p.x() - origin_.x()) / params_.cell);
   const double r = std::floor((p.y() - origin_.y()) / params_.cell);

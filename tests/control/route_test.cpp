@@ -95,7 +95,7 @@ TEST(Route, ASparseRingsHitsOnAWallJoinAndTheRouteGoesRoundItsNearerEnd) {
 }
 
 // Step 1: hits on a mover are not remembered; the goal moved beyond the memory centres it again,
-// which forgets; reset() forgets.
+// which forgets.
 TEST(Route, MoversAreNotRememberedAndACentredAgainMemoryForgets) {
   const core::OccupancyGrid g = wall();
   Route route({.enabled = true, .extent = 6.0, .replan_period = 0.0}, kRadius, kStop);
@@ -114,9 +114,6 @@ TEST(Route, MoversAreNotRememberedAndACentredAgainMemoryForgets) {
   const Tick again(0.2, pose, {3.0, 0.0}, scan(g, pose, 16, 0.8));
   route.update(again.p);
   EXPECT_TRUE(wall_marked(route, 0.0));
-  route.reset();
-  route.update(moved.p);
-  EXPECT_FALSE(wall_marked(route, 0.0));
 }
 
 // Step 2: a robot inside the body's reach of a remembered hit still has a route out (finite

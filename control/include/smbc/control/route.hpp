@@ -25,7 +25,6 @@
 #pragma once
 
 #include <cstdint>
-#include <span>
 #include <vector>
 
 #include "smbc/control/perception.hpp"
@@ -53,10 +52,8 @@ class Route {
 
   // Steps 1-4 for one tick: remembers the scan's hits seen from `pose` and returns the waypoint
   // (world frame). Allocates nothing.
+  // A lost pose forgets nothing: the memory is in the world frame. A new run is a new Route.
   Vec2 update(const Perception& in);
-
-  // Forgets everything (a new run); a lost pose does not: the memory is in the world frame.
-  void reset();
 
   // The memory's marked state and route distance at a floor point, for tests and overlays.
   bool marked(Vec2 p) const;
