@@ -123,14 +123,21 @@ ControllerParams effective(ControllerParams p) {
     p.escape.enabled = false;
     p.ttc.enabled = false;
     p.route.enabled = false;
+    p.velocity.cap = false;
   }
   return p;
+}
+
+MotionControllerParams motion_params(const ControllerParams& p) {
+  MotionControllerParams m = p.motion;
+  if (p.velocity.cap) m.v_cap = p.velocity.v_max;
+  return m;
 }
 
 }  // namespace
 
 Controller::Controller(const ControllerParams& params, const RobotConfig& robot)
-    : params_(effective(params)), robot_(robot), motion_(params_.motion, robot) {
+    : params_(effective(params)), robot_(robot), motion_(motion_params(params_), robot) {
   // The stack, highest priority first: one line per layer.
   if (params_.kind == ControllerKind::PotentialField) {
     add_layer(std::make_unique<PotentialField>(params_.dtg.k_att));

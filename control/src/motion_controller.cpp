@@ -17,12 +17,13 @@ void MotionController::reset() {
   last_ = {};
 }
 
-WheelSpeeds saturate_wheels(const WheelControls& u, const WheelSpeeds& last, const RobotConfig& robot, double dt) {
+WheelSpeeds saturate_wheels(const WheelControls& u, const WheelSpeeds& last, const RobotConfig& robot, double dt,
+                            double v_cap) {
   // |v_R|, |v_L| <= m  <=>  |u1| + |u2| <= 2m. Turning keeps priority: an obstacle is avoided
   // by turning, so speed gives way first.
   const double m2 = 2.0 * robot.max_wheel_speed;
   const double u2 = std::clamp(u.u2, -m2, m2);
-  const double room = m2 - std::abs(u2);
+  const double room = std::min(m2 - std::abs(u2), 2.0 * v_cap);
   const double u1 = std::clamp(u.u1, -room, room);
   WheelSpeeds w = wheels_from_controls({u1, u2});
   const double dv = robot.max_wheel_accel * dt;
@@ -62,7 +63,7 @@ WheelSpeeds MotionController::step(const Pose2& pose, double v_ref, double phi_r
   // Eq. 7 with the b of eq. 5: r_dot = u1/2, phi_dot = u2/L.
   const WheelControls u{smc_step(u1_, sigma_r, 0.5, params_.d_r, dt),
                         smc_step(u2_, sigma_phi, 1.0 / robot_.axle_length, params_.d_phi, dt)};
-  const WheelSpeeds w = saturate_wheels(u, last_, robot_, dt);
+  const WheelSpeeds w = saturate_wheels(u, last_, robot_, dt, params_.v_cap);
   const WheelControls sent = controls_from_wheels(w);
   u1_ = {sent.u1, sigma_r};
   u2_ = {sent.u2, sigma_phi};

@@ -230,6 +230,7 @@ control::ControllerParams read_controller_params(core::MapReader& r, control::Co
   p.velocity.obstacle_min_scale = r.positive("obstacle_min_scale", p.velocity.obstacle_min_scale);
   p.velocity.turn_min_scale = r.positive("turn_min_scale", p.velocity.turn_min_scale);
   p.velocity.turn_full = core::deg_to_rad(r.positive("turn_full_deg", core::rad_to_deg(p.velocity.turn_full)));
+  p.velocity.cap = r.boolean("speed_cap", p.velocity.cap);
   p.oa.d_far = r.non_negative("d_far", p.oa.d_far);
   p.nearest_obstacle = r.boolean("nearest_obstacle", p.nearest_obstacle);
   p.nearest_fade = r.non_negative("nearest_fade", p.nearest_fade);
@@ -310,6 +311,7 @@ std::string robots_yaml(const Scenario& sc, const YAML::Node& vision) {
   num(out, "obstacle_min_scale", c.velocity.obstacle_min_scale);
   num(out, "turn_min_scale", c.velocity.turn_min_scale);
   deg(out, "turn_full_deg", c.velocity.turn_full);
+  out << YAML::Key << "speed_cap" << YAML::Value << c.velocity.cap;
   num(out, "d_far", c.oa.d_far);
   out << YAML::Key << "nearest_obstacle" << YAML::Value << c.nearest_obstacle;
   num(out, "nearest_fade", c.nearest_fade);

@@ -100,6 +100,46 @@ TEST(Controller, NoNanOnRandomStates) {
   }
 }
 
+// Issue 10: the body never runs faster than v_max. Closed loop over random scans, goals that jump
+// and poses that jump back now and then (a tracker's glitch, which leaves the motion controller's
+// reference point ahead); the wheels run through their acceleration limit as the plant runs them.
+// With the cap off the same loop drives the body faster, so the check can fail.
+TEST(Controller, TheBodyNeverRunsFasterThanVMax) {
+  for (bool cap : {true, false}) {
+    std::mt19937_64 rng(11);
+    std::uniform_real_distribution<double> pos(-3, 3), range(0.05, 1.0), u(0, 1);
+    ControllerParams p;
+    p.velocity.cap = cap;
+    const RobotConfig robot;
+    Controller c(p, robot);
+    WheelSpeeds applied;
+    Pose2 pose{0.0, 0.0, 0.0};
+    Vec2 goal{pos(rng), pos(rng)};
+    double fastest = 0.0;
+    for (int k = 0; k < 20000; ++k) {
+      std::vector<RangeReading> rays(16);
+      for (int i = 0; i < 16; ++i) rays[i] = {i * M_PI / 8, range(rng), u(rng) < 0.15};
+      if (k % 400 == 0) goal = {pos(rng), pos(rng)};
+      if (k % 50 == 25) pose = {pose.x - 0.05 * std::cos(pose.yaw), pose.y - 0.05 * std::sin(pose.yaw), pose.yaw};
+      ControlInput in{k * 0.02, 0.02, pose, true, goal, rays};
+      in.applied = applied;
+      const ControlOutput out = c.step(in);
+      if (cap) {
+        ASSERT_LE(std::abs(0.5 * (out.wheels.right + out.wheels.left)), p.velocity.v_max + 1e-12) << k;
+      }
+      applied = limit_wheels(out.wheels, applied, robot, in.dt);
+      const BodyVelocity v = body_velocity(applied, robot.axle_length);
+      fastest = std::max(fastest, std::abs(v.v));
+      pose = integrate_pose(pose, v, in.dt);
+    }
+    if (cap) {
+      EXPECT_LE(fastest, p.velocity.v_max + 1e-12);
+    } else {
+      EXPECT_GT(fastest, p.velocity.v_max + 0.02);
+    }
+  }
+}
+
 TEST(Controller, ParseKinds) {
   for (ControllerKind kind : {ControllerKind::Smc, ControllerKind::PaperLiteral, ControllerKind::PotentialField})
     EXPECT_EQ(parse_controller_kind(to_string(kind)), kind);

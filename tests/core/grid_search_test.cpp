@@ -39,7 +39,9 @@ TEST(GridSearch, AWallIsGoneRoundThroughItsGapAndBlockedCellsAreNeverReached) {
   GridSearch tripled(w, h);
   tripled.run(2 * w + 2, 1.0, [&](int id) { return 3.0 * cost(id); });
   for (int id = 0; id < w * h; ++id) {
-    if (std::isfinite(g.distance(id))) EXPECT_NEAR(tripled.distance(id), 3.0 * g.distance(id), 1e-9);
+    if (std::isfinite(g.distance(id))) {
+      EXPECT_NEAR(tripled.distance(id), 3.0 * g.distance(id), 1e-9);
+    }
   }
 }
 

@@ -11,6 +11,7 @@
 //      wheel speed and acceleration limits, turning first; the applied u feeds the next step.
 #pragma once
 
+#include <limits>
 #include <optional>
 
 #include "smbc/control/plant.hpp"
@@ -26,6 +27,10 @@ struct MotionControllerParams {
   double d_phi = 4.0;
   double lookahead = 0.2;      // m, l of the lateral correction (about a robot length)
   double max_ref_error = 0.1;  // m, how far the reference point may run ahead of the robot
+  // m/s, the forward speed |u1| / 2 is saturated at (with the wheel limits, step 5), so that the
+  // distance loop's catching up with a lagging reference point never drives the body faster;
+  // +inf: none. The Controller sets it to v_max (velocity.cap).
+  double v_cap = std::numeric_limits<double>::infinity();
 };
 
 class MotionController {
@@ -52,8 +57,11 @@ class MotionController {
   WheelSpeeds last_;
 };
 
-// Saturates wheel controls to |v_R|, |v_L| <= max_speed, keeping u2 (turning) first, then
-// limits the change from `last` to max_accel*dt per wheel.
-WheelSpeeds saturate_wheels(const WheelControls& u, const WheelSpeeds& last, const RobotConfig& robot, double dt);
+// Saturates wheel controls to |v_R|, |v_L| <= max_speed, keeping u2 (turning) first, and the
+// forward speed |u1| / 2 to v_cap, then limits the change from `last` to max_accel*dt per wheel.
+// The acceleration limit is the same odd clamp per wheel, so it moves the body's speed only between
+// last's and the saturated command's: with v_cap, the body never runs faster than v_cap.
+WheelSpeeds saturate_wheels(const WheelControls& u, const WheelSpeeds& last, const RobotConfig& robot, double dt,
+                            double v_cap = std::numeric_limits<double>::infinity());
 
 }  // namespace smbc::control

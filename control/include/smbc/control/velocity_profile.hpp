@@ -17,6 +17,10 @@ struct VelocityProfileParams {
   // not a wide one that sweeps the body's side into what it turns away from. 1 = off.
   double turn_min_scale = 1.0;
   double turn_full = 1.5707963267948966;  // rad, heading error of the full slowdown (pi/2)
+  // Not in the paper (smc only, off by default): the motion controller's forward speed saturated at
+  // v_max, so that the body never runs faster (MotionControllerParams::v_cap). Off because it cost
+  // runs on every benchmark measured (README, "Results").
+  bool cap = false;
 };
 
 // The turn slowdown: 1 at no heading error, linear down to turn_min_scale at turn_full and beyond.
