@@ -103,6 +103,7 @@ void validate(const ControllerParams& p, const RobotConfig& r) {
   positive("route.clearance", p.route.clearance);
   non_negative("route.clearance_cost", p.route.clearance_cost);
   non_negative("route.replan_period", p.route.replan_period);
+  require(p.motion.v_cap >= 0.0, "motion.v_cap", "must be non-negative (+inf: none)", p.motion.v_cap);
   positive("motion.lookahead", p.motion.lookahead);
   positive("motion.max_ref_error", p.motion.max_ref_error);
 }
@@ -209,11 +210,11 @@ ControlOutput Controller::compute(const ControlInput& in, const WheelSpeeds& app
   const double goal_distance = to_goal.norm();
   ray_scratch_.resize(std::max(ray_scratch_.size(), 2 * in.ranges.size()));
   Perception per{in.t, in.dt, in.pose, in.goal, robot_,
-                       obstacle_force(in.ranges, in.pose.yaw, params_.k_rep,
-                                      obstacle_filter(params_, robot_, goal_distance), ray_scratch_),
-                       in.ranges,
-                       body_velocity(applied, robot_.axle_length).v * Vec2(std::cos(in.pose.yaw), std::sin(in.pose.yaw)),
-                       in.movers};
+                 obstacle_force(in.ranges, in.pose.yaw, params_.k_rep,
+                                obstacle_filter(params_, robot_, goal_distance), ray_scratch_),
+                 in.ranges,
+                 body_velocity(applied, robot_.axle_length).v * Vec2(std::cos(in.pose.yaw), std::sin(in.pose.yaw)),
+                 in.movers};
   if (route_) per.waypoint = route_->update(per);
   out.trace.f_obs = per.obstacles.force.norm();
   if (out.trace.f_obs > 0.0) out.trace.f_obs_dir = std::atan2(per.obstacles.force.y(), per.obstacles.force.x());

@@ -8,7 +8,8 @@
 //      sigma_phi = wrap(phi_corr - phi).
 //   4. One sliding-mode step per channel (eq. 7 with b = 1/2 for u1, b = 1/L for u2, eq. 5).
 //   5. Wheel references from u1, u2 (eq. 8, sign erratum corrected), saturated to the robot's
-//      wheel speed and acceleration limits, turning first; the applied u feeds the next step.
+//      wheel speed and acceleration limits, turning first, and the forward speed to v_cap; the
+//      applied u feeds the next step.
 #pragma once
 
 #include <limits>

@@ -15,13 +15,14 @@
 //      in a window of `margin` around the robot and the goal); unknown cells are free. Searched
 //      again when the memory has changed, at most every `replan_period`, and at once when the robot
 //      has left the window.
-//   4. Waypoint: from the robot's cell, down the distances cell by cell for up to `lookahead` of
+//   4. Waypoint: from the robot's cell, down the distances cell by cell (of the neighbours on a
+//      shortest path, the one nearest the line from the robot to the goal) for up to `lookahead` of
 //      path, the furthest cell before the first one that the robot cannot see in a straight line
 //      (a sample of the line in a cell of cost kBodyCost or more, above the robot's own): the
 //      string pulled tight, so that DTG heads along the route, not along the grid's 45 degree
 //      staircase. The goal itself when that reaches it, or when the robot's cell has no route.
-// DTG and the time-to-collision layer steer to the waypoint; the escape's progress, OA's dead-ahead
-// side and eq. 24 still measure the goal.
+// DTG, the time-to-collision layer and OA's dead-ahead side steer to the waypoint (Perception::aim);
+// the escape's progress, the goal mask and eq. 24 still measure the goal.
 #pragma once
 
 #include <cstdint>
