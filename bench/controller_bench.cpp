@@ -58,3 +58,29 @@ static void BM_ControllerStepMovers(benchmark::State& state) {
   state.counters["ttc_claim"] = claimed / static_cast<double>(state.iterations());
 }
 BENCHMARK(BM_ControllerStepMovers)->Args({16, 0})->Args({16, 1})->Args({16, 4})->Args({16, 16})->Args({360, 0})->Args({360, 1});
+
+// One smc step with and without the route (route.hpp): range(0) rays (16 of 0.8 m, or 360 of 3 m as
+// on BARN), range(1) 0 = route off (the baseline), 1 = on. The robot drives on at 0.3 m/s through a
+// fixed scan, its hits landing on new cells of the memory, and the goal moves by a cell every 10
+// steps, so that the route is searched again every 0.2 s (its replan_period) however full the memory:
+// the step's mean cost includes its share of the searches (a window of 9 x 5 m, 18k cells).
+static void BM_ControllerStepRoute(benchmark::State& state) {
+  const int n_rays = static_cast<int>(state.range(0));
+  ControllerParams p;
+  p.route.enabled = state.range(1) != 0;
+  Controller c(p, {});
+  std::mt19937_64 rng(1);
+  std::uniform_real_distribution<double> r(0.3, n_rays > 16 ? 3.0 : 0.8);
+  std::vector<RangeReading> rays(n_rays);
+  for (int i = 0; i < n_rays; ++i) rays[i] = {i * 2.0 * M_PI / n_rays, r(rng), i % 3 != 0};
+  ControlInput in{0.0, 0.02, {0.0, 0.0, 0.0}, true, {5.0, 1.0}, rays};
+  long k = 0;
+  for (auto _ : state) {
+    in.t += 0.02;
+    in.pose.x += 0.006;
+    if (in.pose.x > 4.0) in.pose.x = 0.0;
+    if (++k % 10 == 0) in.goal.y() = in.goal.y() == 1.0 ? 1.05 : 1.0;
+    benchmark::DoNotOptimize(c.step(in));
+  }
+}
+BENCHMARK(BM_ControllerStepRoute)->Args({16, 0})->Args({16, 1})->Args({360, 0})->Args({360, 1});
