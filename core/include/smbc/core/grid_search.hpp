@@ -41,8 +41,6 @@ class GridSearch {
     touched_.assign(n, 0);
     touched_count_ = 0;
   }
-  int width() const { return width_; }
-  int height() const { return height_; }
 
   // Distances from `source` within `window` (clipped to the grid); cell_cost(index) -> double as in
   // step 1. Stops once `target` is settled (-1: settles every reachable cell). A source outside the
