@@ -13,6 +13,17 @@ Route::Route(const RouteParams& params, double body_radius, double stop_range)
   marked_.assign(cells, 0);
   cost_.assign(cells, 1.0f);
   search_.resize(n_, n_);
+  // Step 2's costs around a mark depend on the offset alone: worked out once.
+  const double reach = body_radius_ + params_.clearance;
+  const int k = static_cast<int>(std::ceil(reach / params_.cell));
+  for (int dr = -k; dr <= k; ++dr)
+    for (int dc = -k; dc <= k; ++dc) {
+      const double d = params_.cell * std::hypot(dc, dr);
+      if (d >= reach) continue;
+      const double cost = d < body_radius_ ? kBodyCost
+                                           : 1.0 + params_.clearance_cost * (1.0 - (d - body_radius_) / params_.clearance);
+      stamp_.push_back({dc, dr, static_cast<float>(cost)});
+    }
 }
 
 int Route::index_of(Vec2 p) const {
@@ -47,19 +58,12 @@ void Route::centre(Vec2 robot, Vec2 goal) {
 
 // Step 2 around a newly marked cell: the costs only rise, so one stamp per mark keeps them.
 void Route::stamp(int col, int row) {
-  const double reach = body_radius_ + params_.clearance;
-  const int k = static_cast<int>(std::ceil(reach / params_.cell));
-  for (int dr = -k; dr <= k; ++dr)
-    for (int dc = -k; dc <= k; ++dc) {
-      const int c = col + dc, r = row + dr;
-      if (c < 0 || r < 0 || c >= n_ || r >= n_) continue;
-      const double d = params_.cell * std::hypot(dc, dr);
-      if (d >= reach) continue;
-      const double cost = d < body_radius_ ? kBodyCost
-                                           : 1.0 + params_.clearance_cost * (1.0 - (d - body_radius_) / params_.clearance);
-      float& slot = cost_[static_cast<std::size_t>(r) * static_cast<std::size_t>(n_) + static_cast<std::size_t>(c)];
-      slot = std::max(slot, static_cast<float>(cost));
-    }
+  for (const Stamp& k : stamp_) {
+    const int c = col + k.dc, r = row + k.dr;
+    if (c < 0 || r < 0 || c >= n_ || r >= n_) continue;
+    float& slot = cost_[static_cast<std::size_t>(r) * static_cast<std::size_t>(n_) + static_cast<std::size_t>(c)];
+    slot = std::max(slot, k.cost);
+  }
   cost_[static_cast<std::size_t>(row) * static_cast<std::size_t>(n_) + static_cast<std::size_t>(col)] =
       std::numeric_limits<float>::infinity();
 }

@@ -65,7 +65,8 @@ struct Perception {
   std::span<const MovingDisc> movers;    // moving obstacles and other robots with their velocities
   std::optional<Vec2> waypoint = std::nullopt;  // the route's (route.hpp), when it has one
 
-  // Where drive-to-goal and the time-to-collision layer steer: the route's waypoint, else the goal.
+  // Where drive-to-goal, the time-to-collision layer and OA's dead-ahead side steer: the route's
+  // waypoint, else the goal.
   Vec2 aim() const { return waypoint.value_or(goal); }
 };
 

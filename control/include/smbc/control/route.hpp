@@ -76,6 +76,11 @@ class Route {
   bool placed_ = false;
   std::vector<std::uint8_t> marked_;
   std::vector<float> cost_;
+  struct Stamp {
+    int dc, dr;  // cells from the mark
+    float cost;  // step 2's cost there
+  };
+  std::vector<Stamp> stamp_;  // every offset within the body radius plus clearance of a mark
   core::GridSearch search_;
   core::CellWindow window_;
   int goal_cell_ = -1;
