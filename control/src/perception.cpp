@@ -19,6 +19,13 @@ bool counts(const RangeReading& r, double ignore_beyond) {
 
 }  // namespace
 
+bool scan_is_ring(std::span<const RangeReading> ranges) {
+  const std::size_t n = ranges.size();
+  if (n < 3) return false;
+  const double spacing = std::abs(core::wrap_angle(ranges[1].bearing - ranges[0].bearing));
+  return std::abs(std::abs(core::wrap_angle(ranges[0].bearing - ranges[n - 1].bearing)) - spacing) < 0.5 * spacing;
+}
+
 ObstacleForce obstacle_force(std::span<const RangeReading> ranges, double heading, double k_rep,
                              const ObstacleFilter& filter, std::span<double> scratch) {
   ObstacleForce out;
@@ -53,14 +60,15 @@ ObstacleForce obstacle_force(std::span<const RangeReading> ranges, double headin
   };
   // Each hit's weight, seeded by its range against the nearest's, then carried along the layout's
   // cyclic order through links (ray i - 1 to ray i): 1 while the two hit points lie closer than the
-  // gap, fading beyond it, 0 where either ray sees nothing. A weight is the best product of links on
+  // gap, fading beyond it, 0 where either ray sees nothing and across a partial fan's blind sector. A weight is the best product of links on
   // a path from a seed, so a run of linked hits (one obstacle) weighs what its nearest hit does;
   // one sweep each way of two turns finds every path. Both steps are continuous in the ranges.
   const std::span<double> weight = scratch.first(n), link = scratch.subspan(n, n);
+  const bool ring = scan_is_ring(ranges);
   for (std::size_t i = 0; i < n; ++i) {
     const std::size_t prev = (i + n - 1) % n;
     weight[i] = kept(i) ? falloff(ranges[i].range - nearest) : 0.0;
-    link[i] = kept(prev) && kept(i)
+    link[i] = (i > 0 || ring) && kept(prev) && kept(i)
                   ? falloff((hit_point(ranges[i]) - hit_point(ranges[prev])).norm() - filter.cluster_gap)
                   : 0.0;
   }
@@ -141,8 +149,7 @@ bool path_free(const Perception& in, double direction, double radius, double len
   if (n < 3) return true;
   const double spacing = std::abs(core::wrap_angle(in.ranges[1].bearing - in.ranges[0].bearing));
   if (spacing <= kDenseRays) return true;
-  const bool ring = std::abs(std::abs(core::wrap_angle(in.ranges[0].bearing - in.ranges[n - 1].bearing)) - spacing) <
-                    0.5 * spacing;
+  const bool ring = scan_is_ring(in.ranges);
   // The hit `step` rays from ray i (round the ring if it is one), or none.
   const auto hit_at = [&](std::size_t i, long step) -> const RangeReading* {
     long j = static_cast<long>(i) + step;

@@ -140,8 +140,8 @@ Vec2 Route::update(const Perception& in) {
     have_last = true;
     last = p;
   }
-  // The ring closes: the last ray's neighbour is the first (a partial fan's two ends lie far apart).
-  if (n > 2 && have_last && valid_hit(in.ranges[0])) {
+  // A ring closes: its last ray's neighbour is its first (not so a partial fan's two ends).
+  if (have_last && scan_is_ring(in.ranges) && valid_hit(in.ranges[0])) {
     const Vec2 p = world(in.ranges[0]);
     if (!on_mover(p) && (p - last).norm() < 2.0 * stop_range_) mark_segment(last, p);
   }

@@ -167,6 +167,32 @@ TEST(ObstacleForce, NearestObstacleKeepsItsClusterOnly) {
   EXPECT_EQ(obstacle_force(ring(wall), 0.0, 1.0, near).hits, 1);
 }
 
+// A 270-degree fan of rays 22.5 degrees apart, from -135 to +135 degrees, at the given ranges (0 = no hit).
+std::vector<RangeReading> fan(const std::vector<double>& ranges) {
+  std::vector<RangeReading> r;
+  for (std::size_t i = 0; i < ranges.size(); ++i)
+    r.push_back({(-135.0 + 22.5 * static_cast<double>(i)) * M_PI / 180.0, ranges[i], ranges[i] > 0.0});
+  return r;
+}
+
+// Only a full ring's seam joins neighbours: a partial fan's end rays face its blind sector, and
+// hits on them close together are two obstacles as far as the filter knows.
+TEST(ObstacleForce, APartialFansEndsAreNotNeighbours) {
+  EXPECT_TRUE(scan_is_ring(ring(std::vector<double>(16, 0.5))));
+  EXPECT_FALSE(scan_is_ring(fan(std::vector<double>(13, 0.5))));
+  EXPECT_FALSE(scan_is_ring(ring({0.5, 0.5})));
+  // The fan's end hits, at -135 and +135 degrees and 0.3 m, lie 0.42 m apart: within the gap.
+  std::vector<double> ends(13, 0.0);
+  ends.front() = 0.3, ends.back() = 0.31;
+  ObstacleFilter near;
+  near.cluster_gap = 0.5;
+  EXPECT_EQ(obstacle_force(fan(ends), 0.0, 1.0, near).hits, 1);
+  // On a ring the same seam joins: rays 15 and 0, 0.12 m apart.
+  std::vector<double> seam(16, 0.0);
+  seam.front() = 0.3, seam.back() = 0.31;
+  EXPECT_EQ(obstacle_force(ring(seam), 0.0, 1.0, near).hits, 2);
+}
+
 // With a fade, the pick is continuous: as two posts swap which is nearer, F_obs moves by as little
 // as the ranges do (the hard pick jumps from one post to the other); a post beyond the fade, and
 // beyond keep_within + fade, is still left out.

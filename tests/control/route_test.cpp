@@ -116,6 +116,20 @@ TEST(Route, MoversAreNotRememberedAndACentredAgainMemoryForgets) {
   EXPECT_TRUE(wall_marked(route, 0.0));
 }
 
+// Step 1 joins neighbouring hits only: a partial fan's two end rays face its blind sector, so their
+// hits are not joined across it, however close together.
+TEST(Route, APartialFansEndsAreNotJoinedAcrossItsBlindSector) {
+  Route route({.enabled = true, .replan_period = 0.0}, kRadius, kStop);
+  // 13 rays from -135 to +135 degrees; the end ones hit at 0.2 m, (-0.141, -+0.141), 0.28 m apart.
+  std::vector<RangeReading> rays;
+  for (int k = 0; k < 13; ++k) rays.push_back({(-135.0 + 22.5 * k) * std::numbers::pi / 180.0, 0.2, k == 0 || k == 12});
+  Tick tick(0.0, Pose2{0.0, 0.0, 0.0}, {3.0, 0.0}, rays);
+  route.update(tick.p);
+  EXPECT_TRUE(route.marked({-0.1414, -0.1414}));
+  EXPECT_TRUE(route.marked({-0.1414, 0.1414}));
+  EXPECT_FALSE(route.marked({-0.1414, 0.0}));
+}
+
 // Step 2: a robot inside the body's reach of a remembered hit still has a route out (finite
 // distance), and a robot walled in on every side gets the goal itself.
 TEST(Route, ARobotTooNearAHitStillHasARouteAndAnEnclosedOneGetsTheGoal) {

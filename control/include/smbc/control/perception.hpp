@@ -25,7 +25,7 @@ struct ObstacleFilter {
   double ignore_beyond = std::numeric_limits<double>::infinity();
   double min_distance = 1e-3;  // m; shorter ranges count as this, so a touching ray stays finite
   // m; finite: only the nearest obstacle counts, the rays next to the nearest hit (in the layout's
-  // cyclic order) whose hit points lie closer together than this (ours, not in the print), plus
+  // order, round the seam only if scan_is_ring) whose hit points lie closer together than this (ours, not in the print), plus
   // any hit within keep_within.
   double cluster_gap = std::numeric_limits<double>::infinity();
   double keep_within = 0.0;  // m
@@ -37,6 +37,11 @@ struct ObstacleFilter {
   // the rays' spacing on a wall is about the gap.
   double fade = 0.0;
 };
+
+// Whether the scan's last ray and its first are neighbours, one ray spacing apart (a full ring), so
+// that hits either side of the seam may belong to one obstacle. A partial fan's two ends face its
+// blind sector: what lies between them was never seen. Fewer than three rays: never.
+bool scan_is_ring(std::span<const RangeReading> ranges);
 
 // Eq. 9: F_obs = -k_rep * sum_i w_i r_hat_i / d_i^2, w_i the filter's weight of hit i (1 without one).
 // With a finite cluster_gap it needs 2 * ranges.size() doubles of scratch; given less, it allocates.
