@@ -212,12 +212,24 @@ std::string sweep_cell(const sim::SweepCounts& c) {
   return std::to_string(c.arrived_clean) + "/" + std::to_string(c.runs);
 }
 
-void run_compare(const std::vector<std::string>& files, const std::string& out, bool perturb, bool noisy) {
+struct CompareOptions {
+  std::vector<std::string> files;
+  std::string out = "out/compare";
+  std::string config;  // controller: and robot: maps over every scenario's, empty: none
+  bool perturb = false;
+  bool noisy = false;
+  int noise_seeds = 2;  // with noisy: seeds 1..noise_seeds per start
+};
+
+void run_compare(const CompareOptions& o) {
+  const std::string& out = o.out;
   const std::array kinds{control::ControllerKind::Smc, control::ControllerKind::PaperLiteral,
                          control::ControllerKind::PotentialField};
   std::vector<sim::Scenario> scenarios;
-  for (const auto& f : files) {  // all valid before any run
+  for (const auto& f : o.files) {  // all valid before any run
     scenarios.push_back(sim::load_scenario(f));
+    for (sim::RobotSpec& r : scenarios.back().robots)
+      if (!o.config.empty()) sim::read_tuning_file(o.config, scenarios.back().controller, r.config);
     check_scenario(scenarios.back());
   }
   // Run folders from the names, kept inside --out and unique: a second "doors" is "doors-2".
@@ -230,7 +242,10 @@ void run_compare(const std::vector<std::string>& files, const std::string& out, 
     folders.push_back(name);
   }
   sim::SweepParams sweep_params;
-  sweep_params.noise = noisy;
+  sweep_params.noise = o.noisy;
+  sweep_params.noise_seeds.clear();
+  for (int k = 1; k <= o.noise_seeds; ++k) sweep_params.noise_seeds.push_back(static_cast<std::uint64_t>(k));
+  const bool perturb = o.perturb;
   const std::size_t runs_each = perturb ? sim::sweep_size(sweep_params) : 1;
   // SIGINT or SIGTERM: a single run in progress is written, marked interrupted; a sweep (--perturb)
   // stops after its variant in progress, its cell the counts so far, marked interrupted; the rest
@@ -325,19 +340,25 @@ void add_sim_command(CLI::App& app) {
     run_sim(*opts);
   });
 
-  auto files = std::make_shared<std::vector<std::string>>();
-  auto out = std::make_shared<std::string>("out/compare");
+  auto c = std::make_shared<CompareOptions>();
   CLI::App* cmp = app.add_subcommand(
       "compare", "Run scenarios under all three controllers; write DIR/table.md and one run folder each");
-  add_scenario_argument(cmp, "scenarios", *files, "Scenario YAML files");
-  cmp->add_option("--out", *out, "Output folder")->capture_default_str();
-  auto perturb = std::make_shared<bool>(false);
-  auto noisy = std::make_shared<bool>(false);
+  add_scenario_argument(cmp, "scenarios", c->files, "Scenario YAML files");
+  cmp->add_option("--out", c->out, "Output folder")->capture_default_str();
+  cmp->add_option("--config", c->config,
+                  "YAML with controller: and robot: maps (the scenario file's keys) over every scenario's; "
+                  "a type in it is ignored, the three controllers all run")
+      ->check(CLI::ExistingFile);
   CLI::Option* perturb_flag =
-      cmp->add_flag("--perturb", *perturb, "Instead of one run each, count arrivals over 9 perturbed starts");
-  cmp->add_flag("--noise", *noisy, "With --perturb: add sensor and plant noise, two seeds per start")
-      ->needs(perturb_flag);
-  cmp->callback([=] { run_compare(*files, *out, *perturb, *noisy); });
+      cmp->add_flag("--perturb", c->perturb, "Instead of one run each, count arrivals over 9 perturbed starts");
+  CLI::Option* noise_flag =
+      cmp->add_flag("--noise", c->noisy, "With --perturb: add sensor and plant noise, seeds 1..--noise-seeds per start")
+          ->needs(perturb_flag);
+  cmp->add_option("--noise-seeds", c->noise_seeds, "With --noise: how many noise seeds per start")
+      ->check(CLI::Range(1, 64))
+      ->capture_default_str()
+      ->needs(noise_flag);
+  cmp->callback([c] { run_compare(*c); });
 }
 
 }  // namespace smbc::apps

@@ -699,6 +699,43 @@ TEST(CompareCommand, NoiseNeedsPerturb) {
   EXPECT_FALSE(fs::exists(out));
 }
 
+// --noise-seeds: each of the nine starts runs with seeds 1..N.
+TEST(CompareCommand, NoiseSeedsSetHowManyNoisyRunsEachStartHas) {
+  TempDir tmp;
+  const fs::path out = tmp.path() / "out";
+  const RunResult r = run(compare_args({"stationary.yaml"}, out, "--perturb --noise --noise-seeds 3"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string table = read_text(out / "table.md");
+  EXPECT_NE(table.find("| stationary | "), std::string::npos) << table;
+  EXPECT_NE(table.find("/27 | 0/27 | 0/27 |"), std::string::npos) << table;
+  const RunResult bad = run(compare_args({"stationary.yaml"}, tmp.path() / "bad", "--perturb --noise-seeds 3"));
+  EXPECT_EQ(bad.exit_code, 2);
+  expect_one_error_line(bad);
+  EXPECT_NE(bad.err.find("--noise-seeds"), std::string::npos) << bad.err;
+}
+
+// --config's controller: map applies over every scenario's (half the cruise speed: a slower
+// arrival), and a bad key in it is an error naming the file and the key, before any run.
+TEST(CompareCommand, ConfigAppliesOverEveryScenario) {
+  TempDir tmp;
+  const fs::path plain = tmp.path() / "plain", slow = tmp.path() / "slow", bad = tmp.path() / "bad";
+  ASSERT_EQ(run(compare_args({"stationary.yaml"}, plain)).exit_code, 0);
+  const fs::path config = tmp.write("slow.yaml", "controller: {v_max: 0.15}\n");
+  const RunResult r = run(compare_args({"stationary.yaml"}, slow, "--config " + quote(config.string())));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto time_of = [](const fs::path& dir) {
+    return nlohmann::json::parse(read_text(dir / "stationary-smc" / "summary.json"))["robots"][0]["time_s"].get<double>();
+  };
+  EXPECT_GT(time_of(slow), 1.5 * time_of(plain));
+  const fs::path wrong = tmp.write("wrong.yaml", "controller: {v_maxx: 0.15}\n");
+  const RunResult e = run(compare_args({"stationary.yaml"}, bad, "--config " + quote(wrong.string())));
+  EXPECT_EQ(e.exit_code, 2);
+  expect_one_error_line(e);
+  EXPECT_NE(e.err.find("wrong.yaml"), std::string::npos) << e.err;
+  EXPECT_NE(e.err.find("v_maxx"), std::string::npos) << e.err;
+  EXPECT_FALSE(fs::exists(bad));
+}
+
 TEST(CompareCommand, MissingScenarioFileRunsNothing) {
   TempDir tmp;
   const fs::path out = tmp.path() / "out";
