@@ -1,3 +1,3 @@
-# The obstacle memory and its route (control/route.hpp): DTG and the ttc layer steer to a waypoint on the
-# shortest path over what the robot has seen.
+# The obstacle memory and its route (control/route.hpp): DTG, the ttc layer and OA's dead-ahead side
+# steer to a waypoint on the shortest path over what the robot has seen.
 controller: {route: true}

@@ -103,13 +103,16 @@ TEST(Controller, NoNanOnRandomStates) {
 // Issue 10: the body never runs faster than v_max. Closed loop over random scans, goals that jump
 // and poses that jump back now and then (a tracker's glitch, which leaves the motion controller's
 // reference point ahead); the wheels run through their acceleration limit as the plant runs them.
-// With the cap off the same loop drives the body faster, so the check can fail.
+// With the cap off the same loop drives the body faster (without the nearest-obstacle filter, at
+// least), so the check can fail.
 TEST(Controller, TheBodyNeverRunsFasterThanVMax) {
-  for (bool cap : {true, false}) {
+  double fastest_uncapped = 0.0;
+  for (const auto& [cap, nearest] : {std::pair{true, true}, {true, false}, {false, true}, {false, false}}) {
     std::mt19937_64 rng(11);
     std::uniform_real_distribution<double> pos(-3, 3), range(0.05, 1.0), u(0, 1);
     ControllerParams p;
     p.velocity.cap = cap;
+    p.nearest_obstacle = nearest;
     const RobotConfig robot;
     Controller c(p, robot);
     WheelSpeeds applied;
@@ -133,11 +136,12 @@ TEST(Controller, TheBodyNeverRunsFasterThanVMax) {
       pose = integrate_pose(pose, v, in.dt);
     }
     if (cap) {
-      EXPECT_LE(fastest, p.velocity.v_max + 1e-12);
+      EXPECT_LE(fastest, p.velocity.v_max + 1e-12) << "nearest " << nearest;
     } else {
-      EXPECT_GT(fastest, p.velocity.v_max + 0.02);
+      fastest_uncapped = std::max(fastest_uncapped, fastest);
     }
   }
+  EXPECT_GT(fastest_uncapped, ControllerParams{}.velocity.v_max + 0.02);
 }
 
 TEST(Controller, ParseKinds) {

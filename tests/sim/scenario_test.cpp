@@ -85,6 +85,25 @@ TEST(Scenario, EveryShippedScenarioLoads) {
   EXPECT_GE(count, 7);  // stationary, doors, cluster, passage, moving, spiral, trap
 }
 
+// The benchmark rows' tuning files (datasets/barn, scripts/bench-*) read over the defaults, and
+// each changes something: a file that the defaults have caught up with measures nothing.
+TEST(Scenario, EveryShippedTuningFileReadsAndChangesTheDefaults) {
+  const fs::path dir = fs::path(SMBC_SOURCE_DIR) / "datasets" / "barn";
+  ASSERT_TRUE(fs::is_directory(dir)) << dir;
+  int count = 0;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    if (entry.path().extension() != ".yaml") continue;
+    SCOPED_TRACE(entry.path().string());
+    ++count;
+    Scenario s;
+    s.robots.emplace_back();
+    const std::string defaults = robots_yaml(s);
+    ASSERT_NO_THROW(read_tuning_file(entry.path(), s.controller, s.robots.front().config));
+    EXPECT_NE(robots_yaml(s), defaults);
+  }
+  EXPECT_GE(count, 10);
+}
+
 TEST(Scenario, PaperScenariosHaveTheirObstacles) {
   const fs::path dir = fs::path(SMBC_SOURCE_DIR) / "datasets" / "scenarios";
   for (const char* name : {"stationary", "doors", "cluster", "passage", "spiral", "trap"}) {

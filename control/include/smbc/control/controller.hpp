@@ -55,13 +55,14 @@ struct ControllerParams {
   // and stop margin are not in the way. Without it, eq. 22 gives A = 1 to a wall behind a goal
   // that the robot drives straight at, and OA turns it away from a goal 0.5 m before a wall.
   bool goal_mask = true;
-  // Not in the paper (off by default and in paper-literal): eq. 9 sums only the nearest obstacle
-  // (hit points less than the body's width plus stop margins apart belong to one) and whatever is
-  // within d_safe. Summed, a door's two posts read as one wall when the robot comes at them at an
-  // angle. Off by default because the pick is discontinuous in the ranges (README).
-  bool nearest_obstacle = false;
-  // m; with nearest_obstacle, the width over which its cuts fade (ObstacleFilter::fade); 0: hard.
-  double nearest_fade = 0.0;
+  // Not in the paper (smc only, on by default since 2026-12-24): eq. 9 sums only the nearest
+  // obstacle (hit points less than the body's width plus stop margins apart belong to one) and
+  // whatever is within d_safe. Summed, a door's two posts read as one wall when the robot comes at
+  // them at an angle, and BARN's clutter pushes it from every side (0.84 against 0.92 success, README).
+  bool nearest_obstacle = true;
+  // m; with nearest_obstacle, the width over which its cuts fade (ObstacleFilter::fade), so that
+  // F_obs is continuous in the ranges where the nearest obstacle changes; 0: hard cuts.
+  double nearest_fade = 0.3;
   DriveToGoalParams dtg;
   ObstacleAvoidanceParams oa;
   VelocityProfileParams velocity;
