@@ -65,17 +65,24 @@ std::string expect_config_error(const fs::path& file, std::initializer_list<std:
 // ---------------------------------------------------------------------------------------------
 // The shipped scenarios.
 
+// The .yaml files of datasets/FOLDER.
+std::vector<fs::path> shipped_yaml(const char* folder) {
+  const fs::path dir = fs::path(SMBC_SOURCE_DIR) / "datasets" / folder;
+  std::vector<fs::path> files;
+  if (fs::is_directory(dir))
+    for (const auto& entry : fs::directory_iterator(dir))
+      if (entry.path().extension() == ".yaml") files.push_back(entry.path());
+  return files;
+}
+
 TEST(Scenario, EveryShippedScenarioLoads) {
-  const fs::path dir = fs::path(SMBC_SOURCE_DIR) / "datasets" / "scenarios";
-  ASSERT_TRUE(fs::is_directory(dir)) << dir;
   int count = 0;
-  for (const auto& entry : fs::directory_iterator(dir)) {
-    if (entry.path().extension() != ".yaml") continue;
-    SCOPED_TRACE(entry.path().string());
+  for (const fs::path& file : shipped_yaml("scenarios")) {
+    SCOPED_TRACE(file.string());
     ++count;
     Scenario s;
-    ASSERT_NO_THROW(s = load_scenario(entry.path())) << entry.path();
-    EXPECT_EQ(s.source, entry.path().string());
+    ASSERT_NO_THROW(s = load_scenario(file)) << file;
+    EXPECT_EQ(s.source, file.string());
     EXPECT_FALSE(s.name.empty());
     EXPECT_FALSE(s.robots.empty());
     EXPECT_GT(s.dt, 0.0);
@@ -88,17 +95,14 @@ TEST(Scenario, EveryShippedScenarioLoads) {
 // The benchmark rows' tuning files (datasets/barn, scripts/bench-*) read over the defaults, and
 // each changes something: a file that the defaults have caught up with measures nothing.
 TEST(Scenario, EveryShippedTuningFileReadsAndChangesTheDefaults) {
-  const fs::path dir = fs::path(SMBC_SOURCE_DIR) / "datasets" / "barn";
-  ASSERT_TRUE(fs::is_directory(dir)) << dir;
   int count = 0;
-  for (const auto& entry : fs::directory_iterator(dir)) {
-    if (entry.path().extension() != ".yaml") continue;
-    SCOPED_TRACE(entry.path().string());
+  for (const fs::path& file : shipped_yaml("barn")) {
+    SCOPED_TRACE(file.string());
     ++count;
     Scenario s;
     s.robots.emplace_back();
     const std::string defaults = robots_yaml(s);
-    ASSERT_NO_THROW(read_tuning_file(entry.path(), s.controller, s.robots.front().config));
+    ASSERT_NO_THROW(read_tuning_file(file, s.controller, s.robots.front().config));
     EXPECT_NE(robots_yaml(s), defaults);
   }
   EXPECT_GE(count, 10);
