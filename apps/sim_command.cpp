@@ -207,9 +207,10 @@ std::string cell(const sim::SimResult& r) {
   return o.str();
 }
 
-// A sweep's cell: "arrived without collision / runs" (sim/sweep.hpp).
+// A sweep's cell: "arrived without collision / runs", and how many of the runs collided (sim/sweep.hpp).
 std::string sweep_cell(const sim::SweepCounts& c) {
-  return std::to_string(c.arrived_clean) + "/" + std::to_string(c.runs);
+  return std::to_string(c.arrived_clean) + "/" + std::to_string(c.runs) +
+         (c.collided ? ", " + std::to_string(c.collided) + " collided" : "");
 }
 
 struct CompareOptions {

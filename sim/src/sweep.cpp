@@ -47,6 +47,7 @@ SweepCounts sweep(const Scenario& base, const SweepParams& p,
         if (valid) {
           const SimResult r = Simulation(sc).run();
           counts.arrived_clean += r.all_reached() && !r.any_collision();
+          counts.collided += r.any_collision();
           ++counts.runs;
         } else {
           ++counts.skipped;

@@ -162,9 +162,7 @@ TEST_F(RunOnSample, CommandsFollowTheControllerOnTheTruePoses) {
     EXPECT_LE(p50, p50_max) << what;
     EXPECT_LE(p95, p95_max) << what;
   };
-  // The nearest-obstacle filter (default since 2026-12-24) weighs fewer hits than eq. 9's plain sum,
-  // so a range off by the grid moves phi_ref further: median 0.022 rad with it, 0.017 without.
-  stats("phi_ref (rad)", phi_errors, 0.03, 0.25);
+  stats("phi_ref (rad)", phi_errors, 0.02, 0.25);
   stats("v_ref (m/s)", v_errors, 0.005, 0.02);
   stats("wheel speeds over 10 frames (m/s)", wheel_errors, 0.05, 0.1);
 }

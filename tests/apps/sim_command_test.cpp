@@ -682,10 +682,11 @@ TEST(CompareCommand, PerturbCountsArrivalsOverNineStarts) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.err, "");
   EXPECT_EQ(entries(out), std::vector<std::string>{"table.md"});  // counts only, no run folders
-  // README.md's sweep table: the default controller arrives from all nine starts, the others from none.
-  EXPECT_EQ(
-      read_text(out / "table.md"),
-      "| scenario | smc | paper-literal | potential-field |\n|---|---|---|---|\n| stationary | 9/9 | 0/9 | 0/9 |\n");
+  // README.md's sweep table: the default controller arrives from all nine starts, the others from
+  // none, paper-literal colliding in every run, potential-field in none (it stalls).
+  EXPECT_EQ(read_text(out / "table.md"),
+            "| scenario | smc | paper-literal | potential-field |\n|---|---|---|---|\n| stationary | 9/9 | 0/9, 9 "
+            "collided | 0/9 |\n");
 }
 
 TEST(CompareCommand, NoiseNeedsPerturb) {
@@ -707,7 +708,7 @@ TEST(CompareCommand, NoiseSeedsSetHowManyNoisyRunsEachStartHas) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::string table = read_text(out / "table.md");
   EXPECT_NE(table.find("| stationary | "), std::string::npos) << table;
-  EXPECT_NE(table.find("/27 | 0/27 | 0/27 |"), std::string::npos) << table;
+  EXPECT_NE(table.find("| stationary | 27/27 | 0/27, 27 collided | 0/27"), std::string::npos) << table;
   const RunResult bad = run(compare_args({"stationary.yaml"}, tmp.path() / "bad", "--perturb --noise-seeds 3"));
   EXPECT_EQ(bad.exit_code, 2);
   expect_one_error_line(bad);

@@ -52,6 +52,20 @@ TEST(Sweep, CountsAddUpInFreeSpace) {
   EXPECT_EQ(c.skipped, 0);  // every start is free
   EXPECT_EQ(c.runs, 9);
   EXPECT_EQ(c.arrived_clean, 9);  // nothing in the way: every variant arrives
+  EXPECT_EQ(c.collided, 0);
+}
+
+TEST(Sweep, CountsTheRunsThatCollide) {
+  // A wall across the way, x = 1.95 .. 2.05 over the arena's height: paper-literal drives into it
+  // (README: it collides everywhere), and no robot could pass.
+  Scenario s = free_run();
+  s.controller.kind = smbc::control::ControllerKind::PaperLiteral;
+  s.world.obstacles.push_back(Box{{2.0, 2.0}, {0.1, 4.0}, 0.0});
+  ASSERT_NO_THROW(validate_scenario(s));
+  const SweepCounts c = sweep(s);
+  EXPECT_EQ(c.runs, 9);
+  EXPECT_GT(c.collided, 0);
+  EXPECT_EQ(c.arrived_clean, 0);
 }
 
 TEST(Sweep, StartMovedIntoAnObstacleIsSkipped) {

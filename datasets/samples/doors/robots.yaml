@@ -20,8 +20,8 @@ controller:
   turn_min_scale: 1
   turn_full_deg: 90
   d_far: 0
-  nearest_obstacle: false
-  nearest_fade: 0
+  nearest_obstacle: true
+  nearest_fade: 0.3
   speed_governor: true
   governor_margin: 0.03
   governor_inner_margin: 0.005

@@ -34,6 +34,7 @@ struct SweepParams {
 
 struct SweepCounts {
   int arrived_clean = 0;  // runs in which every robot arrived and none collided
+  int collided = 0;       // runs in which a robot touched something (the rest of the failures: timeouts)
   int runs = 0;           // variants run
   int skipped = 0;        // variants rejected by validate_scenario; runs + skipped = sweep_size
 };
