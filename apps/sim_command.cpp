@@ -223,15 +223,14 @@ struct CompareOptions {
 };
 
 void run_compare(const CompareOptions& o) {
-  const std::string& out = o.out;
   const std::array kinds{control::ControllerKind::Smc, control::ControllerKind::PaperLiteral,
                          control::ControllerKind::PotentialField};
   std::vector<sim::Scenario> scenarios;
   for (const auto& f : o.files) {  // all valid before any run
-    scenarios.push_back(sim::load_scenario(f));
-    for (sim::RobotSpec& r : scenarios.back().robots)
-      if (!o.config.empty()) sim::read_tuning_file(o.config, scenarios.back().controller, r.config);
-    check_scenario(scenarios.back());
+    sim::Scenario& sc = scenarios.emplace_back(sim::load_scenario(f));
+    if (!o.config.empty())
+      for (sim::RobotSpec& r : sc.robots) sim::read_tuning_file(o.config, sc.controller, r.config);
+    check_scenario(sc);
   }
   // Run folders from the names, kept inside --out and unique: a second "doors" is "doors-2".
   std::vector<std::string> folders;
@@ -246,8 +245,7 @@ void run_compare(const CompareOptions& o) {
   sweep_params.noise = o.noisy;
   sweep_params.noise_seeds.clear();
   for (int k = 1; k <= o.noise_seeds; ++k) sweep_params.noise_seeds.push_back(static_cast<std::uint64_t>(k));
-  const bool perturb = o.perturb;
-  const std::size_t runs_each = perturb ? sim::sweep_size(sweep_params) : 1;
+  const std::size_t runs_each = o.perturb ? sim::sweep_size(sweep_params) : 1;
   // SIGINT or SIGTERM: a single run in progress is written, marked interrupted; a sweep (--perturb)
   // stops after its variant in progress, its cell the counts so far, marked interrupted; the rest
   // are "not run" in the table, which is written as for any other end.
@@ -269,7 +267,7 @@ void run_compare(const CompareOptions& o) {
         sc.controller.kind = k;
         if (stopped_by) {
           table << " not run |";
-        } else if (perturb) {
+        } else if (o.perturb) {
           const std::size_t before = done;
           const sim::SweepCounts counts = sim::sweep(
               sc, sweep_params,
@@ -279,7 +277,7 @@ void run_compare(const CompareOptions& o) {
           stopped_by = InterruptGuard::signal();
           table << " " << sweep_cell(counts) << (stopped_by ? " (interrupted)" : "") << " |";
         } else {
-          const auto dir = std::filesystem::path(out) / (folders[s] + "-" + std::string(control::to_string(k)));
+          const auto dir = std::filesystem::path(o.out) / (folders[s] + "-" + std::string(control::to_string(k)));
           const RunOutcome run = run_and_write(sc, dir);
           progress.clear();
           std::cout << run_line(sc, run, dir) << std::flush;
@@ -291,8 +289,8 @@ void run_compare(const CompareOptions& o) {
       table << "\n";
     }
   }  // ~Progress clears its line before the table is printed
-  make_output_dir(out);
-  AtomicFile md(std::filesystem::path(out) / "table.md");
+  make_output_dir(o.out);
+  AtomicFile md(std::filesystem::path(o.out) / "table.md");
   md.stream() << table.str();
   md.commit();
   std::cout << table.str();

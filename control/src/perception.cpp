@@ -60,9 +60,10 @@ ObstacleForce obstacle_force(std::span<const RangeReading> ranges, double headin
   };
   // Each hit's weight, seeded by its range against the nearest's, then carried along the layout's
   // cyclic order through links (ray i - 1 to ray i): 1 while the two hit points lie closer than the
-  // gap, fading beyond it, 0 where either ray sees nothing and across a partial fan's blind sector. A weight is the best product of links on
-  // a path from a seed, so a run of linked hits (one obstacle) weighs what its nearest hit does;
-  // one sweep each way of two turns finds every path. Both steps are continuous in the ranges.
+  // gap, fading beyond it, 0 where either ray sees nothing and across a partial fan's blind sector.
+  // A weight is the best product of links on a path from a seed, so a run of linked hits (one
+  // obstacle) weighs what its nearest hit does; one sweep each way of two turns finds every path.
+  // Both steps are continuous in the ranges.
   const std::span<double> weight = scratch.first(n), link = scratch.subspan(n, n);
   const bool ring = scan_is_ring(ranges);
   for (std::size_t i = 0; i < n; ++i) {

@@ -25,8 +25,8 @@ struct ObstacleFilter {
   double ignore_beyond = std::numeric_limits<double>::infinity();
   double min_distance = 1e-3;  // m; shorter ranges count as this, so a touching ray stays finite
   // m; finite: only the nearest obstacle counts, the rays next to the nearest hit (in the layout's
-  // order, round the seam only if scan_is_ring) whose hit points lie closer together than this (ours, not in the print), plus
-  // any hit within keep_within.
+  // order, round the seam only if scan_is_ring) whose hit points lie closer together than this
+  // (ours, not in the print), plus any hit within keep_within.
   double cluster_gap = std::numeric_limits<double>::infinity();
   double keep_within = 0.0;  // m
   // m; 0: the cuts above are hard. Positive: each is a linear fade over this width instead: another
