@@ -707,7 +707,6 @@ TEST(CompareCommand, NoiseSeedsSetHowManyNoisyRunsEachStartHas) {
   const RunResult r = run(compare_args({"stationary.yaml"}, out, "--perturb --noise --noise-seeds 3"));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::string table = read_text(out / "table.md");
-  EXPECT_NE(table.find("| stationary | "), std::string::npos) << table;
   EXPECT_NE(table.find("| stationary | 27/27 | 0/27, 27 collided | 0/27"), std::string::npos) << table;
   const RunResult bad = run(compare_args({"stationary.yaml"}, tmp.path() / "bad", "--perturb --noise-seeds 3"));
   EXPECT_EQ(bad.exit_code, 2);
