@@ -76,10 +76,10 @@ std::vector<fs::path> shipped_yaml(const char* folder) {
 }
 
 TEST(Scenario, EveryShippedScenarioLoads) {
-  int count = 0;
-  for (const fs::path& file : shipped_yaml("scenarios")) {
+  const std::vector<fs::path> files = shipped_yaml("scenarios");
+  EXPECT_GE(files.size(), 7u);  // stationary, doors, cluster, passage, moving, spiral, trap
+  for (const fs::path& file : files) {
     SCOPED_TRACE(file.string());
-    ++count;
     Scenario s;
     ASSERT_NO_THROW(s = load_scenario(file)) << file;
     EXPECT_EQ(s.source, file.string());
@@ -89,23 +89,21 @@ TEST(Scenario, EveryShippedScenarioLoads) {
     EXPECT_GT(s.duration, s.dt);
     EXPECT_NO_THROW(validate_scenario(s));
   }
-  EXPECT_GE(count, 7);  // stationary, doors, cluster, passage, moving, spiral, trap
 }
 
 // The benchmark rows' tuning files (datasets/barn, scripts/bench-*) read over the defaults, and
 // each changes something: a file that the defaults have caught up with measures nothing.
 TEST(Scenario, EveryShippedTuningFileReadsAndChangesTheDefaults) {
-  int count = 0;
-  for (const fs::path& file : shipped_yaml("barn")) {
+  const std::vector<fs::path> files = shipped_yaml("barn");
+  EXPECT_GE(files.size(), 10u);
+  for (const fs::path& file : files) {
     SCOPED_TRACE(file.string());
-    ++count;
     Scenario s;
     s.robots.emplace_back();
     const std::string defaults = robots_yaml(s);
     ASSERT_NO_THROW(read_tuning_file(file, s.controller, s.robots.front().config));
     EXPECT_NE(robots_yaml(s), defaults);
   }
-  EXPECT_GE(count, 10);
 }
 
 TEST(Scenario, PaperScenariosHaveTheirObstacles) {
