@@ -99,11 +99,20 @@ WheelSpeeds govern_speed(const WheelSpeeds& command, const std::optional<WheelSp
   }
   // Braking, no wheel speeds up in the direction of travel: otherwise the wheels' acceleration goes
   // into the turn, one wheel gaining what the other loses, and the robot keeps its speed. So the
-  // speed falls by at least half the wheels' limit (the brake share's default).
-  if (v_applied != 0.0) {
+  // speed falls by at least half the wheels' limit (the brake share's default). Only while braking
+  // the way it travels: a command that reverses the travel was capped on its own arc, and the rule
+  // would push it on past that cap.
+  if (v_applied != 0.0 && (!applied_safe || v * v_applied > 0.0)) {
     const double s = v_applied > 0.0 ? 1.0 : -1.0;
     out.right = s * std::min(s * out.right, s * applied->right);
     out.left = s * std::min(s * out.left, s * applied->left);
+    // The rule bounds the speed one way only: braking ends at a stop, and a reversal, unchecked, is
+    // left to the next command. Towards the applied speeds, which the rule allows, to v = 0.
+    const double v_out = 0.5 * (out.right + out.left);
+    if (s * v_out < 0.0) {
+      const double k = v_out / (v_out - v_applied);
+      out = {out.right + k * (applied->right - out.right), out.left + k * (applied->left - out.left)};
+    }
   }
   return out;
 }

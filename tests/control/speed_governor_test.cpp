@@ -118,13 +118,13 @@ TEST(GovernSpeed, TheRobotCanAlwaysStopBeforeContact) {
 
 // In the loop: a robot whose wheels follow their commands at the acceleration limit (the
 // simulator's plant), driven by random full-speed commands among random points that it senses
-// exactly, never touches one while the governor knows the applied wheel speeds. The margin (5 mm
-// here) covers what the arcs do not: while the wheels change over, the robot runs on neither the
-// applied arc nor the commanded one (with none, 0.3 mm in one of these episodes).
+// exactly, never touches one while the governor knows the applied wheel speeds, with no margin at
+// all. (Before the braking rule was kept to braking the way the robot travels, the disc went 0.3 mm
+// into a point in one of these episodes, and a 5 mm margin here hid it.)
 TEST(GovernSpeed, InTheLoopTheRobotNeverTouches) {
   RobotConfig robot;
   SpeedGovernorParams g;
-  g.margin = 0.005;
+  g.margin = 0.0;
   const double dt = 0.02;
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<double> u(0.0, 1.0);
@@ -154,6 +154,37 @@ TEST(GovernSpeed, InTheLoopTheRobotNeverTouches) {
     }
   }
   EXPECT_GT(slowed, 1000);  // it did have to act
+}
+
+// The pattern of BARN world 222's contact (with a 0.02 m inner margin): spinning on the spot with a
+// point within the inner disc, the sliding mode's forward speed flipping sign every tick. Each
+// command that reverses the travel was capped on its own arc, and the braking rule (no wheel speeds
+// up the way the robot travels) then pushed it on past that cap, 0.35 mm a tick towards the point.
+// Within the inner disc a robot may come no closer (1 um a tick of rounding allowance).
+TEST(GovernSpeed, ChatteringOnTheSpotDoesNotCreepIntoAPoint) {
+  RobotConfig robot;
+  SpeedGovernorParams g;
+  g.inner_margin = 0.02;
+  const double dt = 0.02;
+  for (double bearing = -M_PI; bearing < M_PI; bearing += M_PI / 12) {
+    for (const double turn : {0.3, 0.56, -0.56}) {
+      const double start = robot.body_radius + 0.007;
+      const Vec2 point = start * Vec2(std::cos(bearing), std::sin(bearing));
+      Pose2 pose;
+      WheelSpeeds wheels{turn + 0.1, -turn - 0.1016};  // slowing its spin, drifting back 0.8 mm/s
+      double closest = start;
+      for (int tick = 0; tick < 200; ++tick) {
+        const Vec2 d = point - pose.position();
+        const std::vector<RangeReading> scan{{std::atan2(d.y(), d.x()) - pose.yaw, d.norm(), true}};
+        const double v = tick % 2 == 0 ? 0.08 : -0.08;
+        const WheelSpeeds out = govern_speed({v + turn, v - turn}, wheels, scan, robot, g, dt);
+        wheels = limit_wheels(out, wheels, robot, dt);
+        pose = integrate_pose(pose, body_velocity(wheels, robot.axle_length), dt);
+        closest = std::min(closest, (point - pose.position()).norm());
+      }
+      EXPECT_GT(closest, start - 200 * 1e-6 - 1e-9) << "bearing " << bearing << " turn " << turn;
+    }
+  }
 }
 
 TEST(GovernSpeed, LeavesAFreeOrTurningCommandAlone) {
