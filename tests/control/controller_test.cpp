@@ -103,8 +103,10 @@ TEST(Controller, NoNanOnRandomStates) {
 // Issue 10: the body never runs faster than v_max. Closed loop over random scans, goals that jump
 // and poses that jump back now and then (a tracker's glitch, which leaves the motion controller's
 // reference point ahead); the wheels run through their acceleration limit as the plant runs them.
-// With the cap off the same loop drives the body faster (without the nearest-obstacle filter, at
-// least), so the check can fail.
+// The robot of BARN's headline run, wheels twice as fast as v_max: with the cap off the same loop
+// drives the body faster (0.59 m/s), so the check can fail. (With wheels at 0.4 m/s and v_max 0.3
+// the uncapped loop stays under v_max since the governor's braking rule was mended: its overspeed
+// there was that rule's.)
 TEST(Controller, TheBodyNeverRunsFasterThanVMax) {
   double fastest_uncapped = 0.0;
   for (const auto& [cap, nearest] : {std::pair{true, true}, {true, false}, {false, true}, {false, false}}) {
@@ -113,7 +115,9 @@ TEST(Controller, TheBodyNeverRunsFasterThanVMax) {
     ControllerParams p;
     p.velocity.cap = cap;
     p.nearest_obstacle = nearest;
-    const RobotConfig robot;
+    p.velocity.v_max = 0.5;
+    RobotConfig robot;
+    robot.max_wheel_speed = 1.0;
     Controller c(p, robot);
     WheelSpeeds applied;
     Pose2 pose{0.0, 0.0, 0.0};
@@ -141,7 +145,7 @@ TEST(Controller, TheBodyNeverRunsFasterThanVMax) {
       fastest_uncapped = std::max(fastest_uncapped, fastest);
     }
   }
-  EXPECT_GT(fastest_uncapped, ControllerParams{}.velocity.v_max + 0.02);
+  EXPECT_GT(fastest_uncapped, 0.5 + 0.02);
 }
 
 TEST(Controller, ParseKinds) {
