@@ -187,6 +187,27 @@ TEST(GovernSpeed, ChatteringOnTheSpotDoesNotCreepIntoAPoint) {
   }
 }
 
+// Braking ends at a stop: with a wall ahead, a command the way the robot travels is braked, and the
+// rule that no wheel speeds up may not turn that into travel the other way, which no arc was checked
+// for (applied (0.4, 0), command (0.1, 0.5): the rule alone gives (-0.2, 0), backwards).
+TEST(GovernSpeed, BrakingNeverReversesTheTravel) {
+  RobotConfig robot;
+  robot.max_wheel_speed = 1.0;
+  SpeedGovernorParams g;
+  const auto near = wall_ahead(0.12);
+  const WheelSpeeds out = govern_speed({0.1, 0.5}, WheelSpeeds{0.4, 0.0}, near, robot, g, 0.02);
+  EXPECT_GE(out.right + out.left, 0.0);
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int trial = 0; trial < 2000; ++trial) {
+    const WheelSpeeds applied{u(rng), u(rng)}, cmd{u(rng), u(rng)};
+    const double va = applied.right + applied.left, vc = cmd.right + cmd.left;
+    if (va * vc <= 0.0) continue;
+    const WheelSpeeds w = govern_speed(cmd, applied, near, robot, g, 0.02);
+    EXPECT_GE((w.right + w.left) * va, -1e-12) << "trial " << trial;
+  }
+}
+
 TEST(GovernSpeed, LeavesAFreeOrTurningCommandAlone) {
   RobotConfig robot;
   SpeedGovernorParams g;

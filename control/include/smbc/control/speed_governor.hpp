@@ -9,8 +9,11 @@
 //      new), until the robot can still stop within s after one more reaction time t (the control
 //      period plus latency), braking at a share of the wheels' acceleration limit a:
 //      v t + v^2 / (2 a) <= s.
-//   4. Braking, no wheel speeds up in the direction of travel, so that the wheels' acceleration
-//      goes into the stop rather than into the turn.
+//   4. Braking the way it travels, no wheel speeds up in that direction, so that the wheels'
+//      acceleration goes into the stop rather than into the turn; and the braking ends at a stop.
+//      A command that reverses the travel is left as capped on its own arc: the rule bounds the
+//      speed one way only, and pushed such a command on past its cap (0.35 mm a tick into a disc
+//      in BARN world 222, tests/control/speed_governor_test.cpp).
 // A cap, not a behaviour: it acts only when the arc is blocked, and the paper's stack above it is
 // unchanged. The sensed hit points are all it knows, so an edge between two rays is met by the margin.
 #pragma once
