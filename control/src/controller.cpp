@@ -117,6 +117,7 @@ ControllerParams effective(ControllerParams p) {
     p.velocity.obstacle_min_scale = 1.0;
     p.velocity.turn_min_scale = 1.0;
     p.oa.d_far = 0.0;
+    p.oa.release_behind = false;
     p.nearest_obstacle = false;
   }
   if (p.kind != ControllerKind::Smc) {  // ours: not in the print or the baseline

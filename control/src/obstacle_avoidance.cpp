@@ -59,6 +59,8 @@ BehaviourOutput ObstacleAvoidance::step(const Perception& in) {
 
   const double a = avoidance_weight(velocity_force_angle(phi, obs.force), params_.weight) *  // eq. 22
                    nearness(obs.min_range, params_.d_safe, params_.d_far);
+  if (params_.release_behind && std::abs(theta) > std::abs(target))
+    p *= (std::numbers::pi - std::abs(theta)) / (std::numbers::pi - std::abs(target));
   return {core::wrap_half(theta_oa - theta), std::max(a, p)};
 }
 

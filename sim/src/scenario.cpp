@@ -169,6 +169,7 @@ constexpr std::pair<std::string_view, std::string_view> kControllerKeys[] = {
     {"velocity.turn_min_scale", "turn_min_scale"},
     {"velocity.turn_full", "turn_full_deg"},
     {"oa.d_far", "d_far"},
+    {"oa.release_behind", "oa_release_behind"},
     {"escape.stall_time", "escape_stall_time"},
     {"escape.progress", "escape_progress"},
     {"escape.sweep_time", "escape_sweep_time"},
@@ -232,6 +233,7 @@ control::ControllerParams read_controller_params(core::MapReader& r, control::Co
   p.velocity.turn_full = core::deg_to_rad(r.positive("turn_full_deg", core::rad_to_deg(p.velocity.turn_full)));
   p.velocity.cap = r.boolean("speed_cap", p.velocity.cap);
   p.oa.d_far = r.non_negative("d_far", p.oa.d_far);
+  p.oa.release_behind = r.boolean("oa_release_behind", p.oa.release_behind);
   p.nearest_obstacle = r.boolean("nearest_obstacle", p.nearest_obstacle);
   p.nearest_fade = r.non_negative("nearest_fade", p.nearest_fade);
   p.governor.enabled = r.boolean("speed_governor", p.governor.enabled);
@@ -313,6 +315,7 @@ std::string robots_yaml(const Scenario& sc, const YAML::Node& vision) {
   deg(out, "turn_full_deg", c.velocity.turn_full);
   out << YAML::Key << "speed_cap" << YAML::Value << c.velocity.cap;
   num(out, "d_far", c.oa.d_far);
+  out << YAML::Key << "oa_release_behind" << YAML::Value << c.oa.release_behind;
   out << YAML::Key << "nearest_obstacle" << YAML::Value << c.nearest_obstacle;
   num(out, "nearest_fade", c.nearest_fade);
   out << YAML::Key << "speed_governor" << YAML::Value << c.governor.enabled;

@@ -111,6 +111,27 @@ TEST(ObstacleAvoidance, DistanceAdditionTurnsAwayWhenClose) {
   EXPECT_NEAR(far.step(q).dphi, lit.step(q).dphi, 1e-12);
 }
 
+// release_behind (ours): the distance addition's claim p is kept while the obstacle is at or ahead
+// of theta*, falls linearly beyond it and is 0 dead behind, leaving eq. 22's A (0 behind the robot).
+TEST(ObstacleAvoidance, ReleaseBehindDropsTheProximityClaimForAnObstacleBehind) {
+  ObstacleAvoidanceParams prm;
+  prm.stop_margin = 0.02;
+  const double d = 0.12;  // at d_stop: p = 1, theta* = 150 degrees
+  const double target = M_PI / 2 + prm.gamma_max;
+  auto claim = [&](bool release, double theta) {
+    prm.release_behind = release;
+    ObstacleAvoidance oa(prm);
+    Perception p = with_obstacle(0.0, -theta, d);
+    p.robot.body_radius = 0.1;
+    return oa.step(p).claim;
+  };
+  for (const double theta : {1.0, 2.0, target - 0.01}) EXPECT_EQ(claim(true, theta), claim(false, theta)) << theta;
+  for (const double theta : {2.8, 3.0, M_PI - 0.01}) {
+    EXPECT_EQ(claim(false, theta), 1.0);
+    EXPECT_NEAR(claim(true, theta), (M_PI - theta) / (M_PI - target), 1e-9) << theta;
+  }
+}
+
 TEST(ObstacleAvoidance, Proximity) {
   EXPECT_DOUBLE_EQ(proximity(0.5, 0.4, 0.12), 0.0);
   EXPECT_DOUBLE_EQ(proximity(0.1, 0.4, 0.12), 1.0);

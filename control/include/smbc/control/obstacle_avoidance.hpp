@@ -6,7 +6,9 @@
 //      Distance addition (SPEC-control.md, not in the print; off in paper-literal): with
 //      p = clamp((d_safe - d_min)/(d_safe - d_stop), 0, 1), theta* = s*(pi/2 + gamma_max*p), and
 //      the claim is max(A, p). The print alone makes |F| cancel, so a robot settles at a fixed
-//      angle to a long wall and drives into it.
+//      angle to a long wall and drives into it. With release_behind (ours, opt-in) p falls linearly
+//      from |theta| = |theta*| to 0 at |theta| = pi: an obstacle further behind than the target is
+//      not in the way.
 //   4. References F_r_ref = |F| cos theta*, F_phi_ref = |F| sin theta* (eq. 14), one
 //      sliding-mode step per component, b = 1 (eq. 13, 15).
 //   5. theta_OA = atan(-u_r/u_phi) (eq. 16); Delta_phi = wrap_half(theta_OA - theta): eq. 16 prints
@@ -39,6 +41,10 @@ struct ObstacleAvoidanceParams {
   // on, so that a long-range sensor's far hits do not take the robot from DTG with nothing near.
   // 0 = off (A from the angle alone, as printed).
   double d_far = 0.0;  // m
+  // Not in the paper: the distance addition's claim p falls as the obstacle lies further behind
+  // than theta* (to 0 dead behind), so that a robot already heading away from a wall's end does
+  // not keep circling it at full claim. false: p claims whatever the angle.
+  bool release_behind = false;
 };
 
 // Step 6's fade: 1 up to d_safe, linear to 0 at d_far; 1 everywhere when d_far is 0 (off).
