@@ -8,8 +8,10 @@
 
 #include "smbc/control/controller.hpp"
 #include "smbc/core/angle.hpp"
+#include "scans.hpp"
 
 using namespace smbc::control;
+using smbc::test::fan;
 namespace core = smbc::core;
 
 namespace {
@@ -186,14 +188,6 @@ TEST(ObstacleForce, NearestObstacleKeepsItsClusterOnly) {
   EXPECT_EQ(obstacle_force(ring(wall), 0.0, 1.0, near).hits, 5);
   near.cluster_gap = 0.05;  // narrower than the rays' spacing on it: the nearest hit alone
   EXPECT_EQ(obstacle_force(ring(wall), 0.0, 1.0, near).hits, 1);
-}
-
-// A 270-degree fan of rays 22.5 degrees apart, from -135 to +135 degrees, at the given ranges (0 = no hit).
-std::vector<RangeReading> fan(const std::vector<double>& ranges) {
-  std::vector<RangeReading> r;
-  for (std::size_t i = 0; i < ranges.size(); ++i)
-    r.push_back({(-135.0 + 22.5 * static_cast<double>(i)) * M_PI / 180.0, ranges[i], ranges[i] > 0.0});
-  return r;
 }
 
 // Only a full ring's seam joins neighbours: a partial fan's end rays face its blind sector, and

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "smbc/core/grid.hpp"
+#include "scans.hpp"
 
 using namespace smbc::control;
 namespace core = smbc::core;
@@ -121,9 +122,9 @@ TEST(Route, MoversAreNotRememberedAndACentredAgainMemoryForgets) {
 TEST(Route, APartialFansEndsAreNotJoinedAcrossItsBlindSector) {
   Route route({.enabled = true, .replan_period = 0.0}, kRadius, kStop);
   // 13 rays from -135 to +135 degrees; the end ones hit at 0.2 m, (-0.141, -+0.141), 0.28 m apart.
-  std::vector<RangeReading> rays;
-  for (int k = 0; k < 13; ++k) rays.push_back({(-135.0 + 22.5 * k) * std::numbers::pi / 180.0, 0.2, k == 0 || k == 12});
-  Tick tick(0.0, Pose2{0.0, 0.0, 0.0}, {3.0, 0.0}, rays);
+  std::vector<double> ends(13, 0.0);
+  ends.front() = ends.back() = 0.2;
+  Tick tick(0.0, Pose2{0.0, 0.0, 0.0}, {3.0, 0.0}, smbc::test::fan(ends));
   route.update(tick.p);
   EXPECT_TRUE(route.marked({-0.1414, -0.1414}));
   EXPECT_TRUE(route.marked({-0.1414, 0.1414}));
