@@ -148,7 +148,8 @@ Controller::Controller(const ControllerParams& params, const RobotConfig& robot)
       add_layer(std::make_unique<TimeToCollision>(params_.ttc, params_.velocity.v_max, params_.oa.d_safe,
                                                   stop_distance(params_.oa, robot_)));
     if (params_.escape.enabled)
-      add_layer(std::make_unique<Escape>(params_.escape, params_.oa.d_safe, stop_distance(params_.oa, robot_)));
+      add_layer(std::make_unique<Escape>(params_.escape, params_.oa.d_safe, stop_distance(params_.oa, robot_),
+                                         robot_.body_radius));
     add_layer(std::make_unique<ObstacleAvoidance>(params_.oa));
     add_layer(std::make_unique<DriveToGoal>(params_.dtg));
   }

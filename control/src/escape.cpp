@@ -100,7 +100,10 @@ BehaviourOutput Escape::step(const Perception& in) {
     t_flip_ = in.t;
     sweep_ = params_.sweep_time;
   }
-  const FollowHeading f = follow_heading(in, side_, stop_range_, follow_range_, 2.0 * follow_range_);  // step 3
+  // Step 3. Pinned within the stop margin (discs on both sides), no path the margin's width is free
+  // however it heads: then a path the body's own width (BARN world 282).
+  FollowHeading f = follow_heading(in, side_, stop_range_, follow_range_, 2.0 * follow_range_);
+  if (!f.found) f = follow_heading(in, side_, body_radius_, follow_range_, 2.0 * follow_range_);
   if (!f.found) {  // the boundary is out of sight (a robot that went away): OA and DTG again
     following_ = false;
     t_best_ = in.t;

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <vector>
@@ -14,7 +15,7 @@ namespace core = smbc::core;
 
 namespace {
 
-constexpr double kFollow = 0.4, kStop = 0.15;
+constexpr double kFollow = 0.4, kStop = 0.15, kBody = 0.1;
 
 // A robot at (x, y) heading `yaw`, the goal at `goal`, seeing `rays` (robot frame). Not copyable:
 // p.ranges views this scene's own rays.
@@ -160,7 +161,7 @@ TEST(Escape, StartsAfterTheStallFlipsSideByDoublingSweepsAndLeavesOnProgress) {
   params.enabled = true;
   params.stall_time = 5.0;
   params.sweep_time = 2.0;
-  Escape esc(params, kFollow, kStop);
+  Escape esc(params, kFollow, kStop, kBody);
   // The wall dead ahead, the goal ahead and a little to the left: the side that turns toward the
   // goal is +1 (turn left, the wall on the right).
   const std::vector<RangeReading> wall{{0.0, 0.35, true}, {-0.4, 0.38, true}, {0.4, 0.38, true}};
@@ -197,12 +198,43 @@ TEST(Escape, ClaimsNothingWhileTheRobotProgresses) {
   EscapeParams params;
   params.enabled = true;
   params.stall_time = 1.0;
-  Escape esc(params, kFollow, kStop);
+  Escape esc(params, kFollow, kStop, kBody);
   for (int k = 0; k < 2000; ++k) {  // 40 s toward a goal 10 m away, a wall beside
     Scene s(0.005 * k, 0, 0, {10, 0}, {{-std::numbers::pi / 2.0, 0.3, true}});
     s.p.t = 0.02 * k;
     EXPECT_EQ(esc.step(s.p).claim, 0.0);
   }
+}
+
+// Step 3's fallback: three hits 120 degrees apart between the body (0.10 m) and the stop range
+// (0.15 m), as in BARN world 282. Every heading has one of them ahead within the stop range, so no
+// path that wide is free, but the body fits between two of them. Without the fallback (body
+// radius = stop range) the escape finds nothing and never claims.
+TEST(Escape, PinnedWithinTheStopMarginFollowsOnABodyWidePath) {
+  std::vector<RangeReading> pinned;
+  for (int k = -1; k <= 1; ++k) pinned.push_back({k * 2.0 * std::numbers::pi / 3.0, 0.13, true});
+  const Scene s(0, 0, 0, {5, 0.5}, pinned);
+  for (int side : {1, -1}) {
+    EXPECT_FALSE(follow_heading(s.p, side, kStop, kFollow, 2.0 * kFollow).found);
+    const FollowHeading f = follow_heading(s.p, side, kBody, kFollow, 2.0 * kFollow);
+    ASSERT_TRUE(f.found);
+    EXPECT_TRUE(path_free(s.p, f.heading, kBody, kFollow));
+  }
+  EscapeParams params;
+  params.stall_time = 1.0;
+  params.return_radius = 0.0;
+  auto claims = [&](double body) {
+    Escape esc(params, kFollow, kStop, body);
+    double claimed = 0.0;
+    for (int k = 0; k <= 100; ++k) {  // 2 s held still
+      Scene held(0, 0, 0, {5, 0.5}, pinned);
+      held.p.t = 0.02 * k;
+      claimed = std::max(claimed, esc.step(held.p).claim);
+    }
+    return claimed;
+  };
+  EXPECT_EQ(claims(kBody), 1.0);
+  EXPECT_EQ(claims(kStop), 0.0);
 }
 
 // Only smc stacks it, and only when enabled: escape, OA, DTG in that order.
@@ -217,7 +249,7 @@ TEST(Escape, StartsOnlyOnceTheRobotHasComeBackTheSameWay) {
   const Vec2 goal{0.0, 50.0};  // 50 m away: any of these paths keeps about the same distance
   // The time (s) the escape first claims for a robot at pose(t) over 60 s; -1: never.
   auto first_claim = [&](auto pose) {
-    Escape esc(params, kFollow, kStop);
+    Escape esc(params, kFollow, kStop, kBody);
     for (int k = 0; k <= 3000; ++k) {
       const double t = 0.02 * k;
       const Pose2 q = pose(t);

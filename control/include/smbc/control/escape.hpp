@@ -16,9 +16,10 @@
 //      most about 9x.
 //   3. Following, by the hand rule over the scan: of the headings from 45 degrees toward the
 //      followed side round to behind, turning away from that side in 5 degree steps, the first
-//      whose straight, body-wide (d_stop) path is free for follow_range (d_safe). Along a wall that converges on it and then runs
-//      parallel; at a wall's end it turns round the end; in clutter it takes the gap nearest the
-//      followed side. With no hit on that side within twice follow_range (the boundary was a robot
+//      whose straight, body-wide (d_stop) path is free for follow_range (d_safe); if none, one the
+//      body's own width (pinned between hits within the stop margin). Along a wall that converges
+//      on it and then runs parallel; at a wall's end it turns round the end; in clutter it takes
+//      the gap nearest the followed side. With no hit on that side within twice follow_range (the boundary was a robot
 //      that went away) or no free heading at all, the escape ends.
 //   4. Leaving: closer to the goal by `progress` than where the escape began and a straight, body-
 //      wide path toward the goal free for min(goal distance, leave_clear).
@@ -61,12 +62,12 @@ bool goal_path_free(const Perception& in, double radius, double clear);
 class Escape final : public Behaviour {
  public:
   // follow_range (m): step 3's look-ahead, OA's d_safe; stop_range (m): the radius of its body-wide
-  // paths, OA's d_stop (body radius plus stop margin).
-  Escape(const EscapeParams& params, double follow_range, double stop_range)
-      : params_(params), follow_range_(follow_range), stop_range_(stop_range) {}
+  // paths, OA's d_stop (body radius plus stop margin); body_radius (m): theirs when none so wide is free.
+  Escape(const EscapeParams& params, double follow_range, double stop_range, double body_radius)
+      : params_(params), follow_range_(follow_range), stop_range_(stop_range), body_radius_(body_radius) {}
   std::string_view name() const override { return "escape"; }
   BehaviourOutput step(const Perception& in) override;
-  void reset() override { *this = Escape(params_, follow_range_, stop_range_); }
+  void reset() override { *this = Escape(params_, follow_range_, stop_range_, body_radius_); }
   int side() const { return following_ ? side_ : 0; }  // 0: not following
 
   // Step 1's trail: a pose every kTrailPeriod, kTrail of them.
@@ -76,7 +77,7 @@ class Escape final : public Behaviour {
 
  private:
   EscapeParams params_;
-  double follow_range_, stop_range_;
+  double follow_range_, stop_range_, body_radius_;
   bool started_ = false;
   double best_ = 0.0, t_best_ = 0.0;  // step 1
   bool following_ = false;
