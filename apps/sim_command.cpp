@@ -33,6 +33,7 @@ namespace {
 struct SimOptions {
   std::string scenario;
   std::string controller;
+  std::string config;  // controller: and robot: maps over the scenario's, empty: none
   std::string out = "out/sim";
   std::vector<double> start;
   std::vector<double> goal;
@@ -60,9 +61,16 @@ void check_scenario(const sim::Scenario& sc) {
   pipeline_params(sc, CameraLoopParams{});
 }
 
+// --config: a tuning file's controller: and robot: maps over the scenario's, for every robot.
+void apply_config(sim::Scenario& sc, const std::string& config) {
+  if (!config.empty())
+    for (sim::RobotSpec& r : sc.robots) sim::read_tuning_file(config, sc.controller, r.config);
+}
+
 // The options' counts and ranges are CLI11's (add_sim_command); what is left is to apply them.
 void run_sim(const SimOptions& o) {
   sim::Scenario sc = sim::load_scenario(o.scenario);
+  apply_config(sc, o.config);
   apply_controller_arg(sc, o.controller);
   if (!o.start.empty()) {
     sc.robots[0].start = {o.start[0], o.start[1], core::wrap_angle(core::deg_to_rad(o.start[2]))};
@@ -228,8 +236,7 @@ void run_compare(const CompareOptions& o) {
   std::vector<sim::Scenario> scenarios;
   for (const auto& f : o.files) {  // all valid before any run
     sim::Scenario& sc = scenarios.emplace_back(sim::load_scenario(f));
-    if (!o.config.empty())
-      for (sim::RobotSpec& r : sc.robots) sim::read_tuning_file(o.config, sc.controller, r.config);
+    apply_config(sc, o.config);
     check_scenario(sc);
   }
   // Run folders from the names, kept inside --out and unique: a second "doors" is "doors-2".
@@ -305,6 +312,10 @@ void add_sim_command(CLI::App& app) {
       app.add_subcommand("sim", "Run a scenario in the simulator; write log.csv, summary.json, trajectory.png");
   add_scenario_argument(sub, "scenario", opts->scenario, "Scenario YAML file");
   add_controller_option(sub, opts->controller);
+  sub->add_option("--config", opts->config,
+                  "YAML with controller: and robot: maps (the scenario file's keys) over the scenario's; "
+                  "--controller wins over a type in it")
+      ->check(CLI::ExistingFile);
   sub->add_option("--out", opts->out, "Output folder")->capture_default_str();
   sub->add_option("--start", opts->start, "Start of the first robot: x,y,yaw_deg")
       ->delimiter(',')

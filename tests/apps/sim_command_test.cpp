@@ -260,6 +260,34 @@ TEST(SimCommand, CameraOptionsNeedTheCamera) {
   EXPECT_NE(r.err.find("--latency"), std::string::npos) << r.err;
 }
 
+// --config's controller: map applies over the scenario's (half the cruise speed: a slower arrival),
+// --controller wins over a type in it, and a bad key is an error naming the file and the key.
+TEST(SimCommand, ConfigAppliesOverTheScenario) {
+  TempDir tmp;
+  const auto time_of = [](const fs::path& dir) {
+    return nlohmann::json::parse(read_text(dir / "summary.json"))["robots"][0]["time_s"].get<double>();
+  };
+  const auto controller_of = [](const fs::path& dir) {
+    return nlohmann::json::parse(read_text(dir / "summary.json"))["controller"].get<std::string>();
+  };
+  ASSERT_EQ(run(sim_args("stationary.yaml", tmp.path() / "plain")).exit_code, 0);
+  const fs::path slow = tmp.write("slow.yaml", "controller: {type: potential-field, v_max: 0.15}\n");
+  const RunResult r = run(sim_args("stationary.yaml", tmp.path() / "slow",
+                                   "--controller smc --config " + quote(slow.string())));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(controller_of(tmp.path() / "slow"), "smc");
+  EXPECT_GT(time_of(tmp.path() / "slow"), 1.5 * time_of(tmp.path() / "plain"));
+  ASSERT_EQ(run(sim_args("stationary.yaml", tmp.path() / "typed", "--config " + quote(slow.string()))).exit_code, 0);
+  EXPECT_EQ(controller_of(tmp.path() / "typed"), "potential-field");
+  const fs::path wrong = tmp.write("wrong.yaml", "controller: {v_maxx: 0.15}\n");
+  const RunResult e = run(sim_args("stationary.yaml", tmp.path() / "bad", "--config " + quote(wrong.string())));
+  EXPECT_EQ(e.exit_code, 2);
+  expect_one_error_line(e);
+  EXPECT_NE(e.err.find("wrong.yaml"), std::string::npos) << e.err;
+  EXPECT_NE(e.err.find("v_maxx"), std::string::npos) << e.err;
+  expect_no_outputs(tmp.path() / "bad");
+}
+
 TEST(SimCommand, SameSeedSameLog) {
   TempDir tmp;
   const RunResult a = run(sim_args("moving.yaml", tmp.path() / "a"));

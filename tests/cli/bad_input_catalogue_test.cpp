@@ -352,6 +352,9 @@ std::vector<Case> catalogue() {
       // ---- sim arguments and outputs
       sim_args("ControllerArgumentUnknown", {"--controller", "dwa"}, {"--controller", "dwa"}),
       sim_args("SeedArgumentNegative", {"--seed", "-1"}, {"--seed"}),
+      sim_args("ConfigArgumentMissing", {"--config", "{d}/none.yaml"}, {"--config", "none.yaml"}),
+      {"ConfigArgumentBadKey", {"sim", "{d}/s.yaml", "--config", "{d}/c.yaml", "--out", "{d}/out"},
+       {{"s.yaml", scenario("")}, {"c.yaml", "controller: {d_far: 0.2}\n"}}, {"c.yaml", "controller.d_far"}},
       sim_args("StartArgumentTwoNumbers", {"--start", "1", "2"}, {"--start"}),
       sim_args("GoalArgumentNotFinite", {"--goal", "nan", "1"}, {"--goal"}),
       sim_args("StartArgumentOutsideTheArena", {"--start", "9", "1", "0"}, {"--start", "outside the arena"}),
