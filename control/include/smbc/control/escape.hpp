@@ -19,8 +19,8 @@
 //      whose straight, body-wide (d_stop) path is free for follow_range (d_safe); if none, one the
 //      body's own width (pinned between hits within the stop margin). Along a wall that converges
 //      on it and then runs parallel; at a wall's end it turns round the end; in clutter it takes
-//      the gap nearest the followed side. With no hit on that side within twice follow_range (the boundary was a robot
-//      that went away) or no free heading at all, the escape ends.
+//      the gap nearest the followed side. With no hit on that side within twice follow_range (the
+//      boundary was a robot that went away) or no free heading at all, the escape ends.
 //   4. Leaving: closer to the goal by `progress` than where the escape began and a straight, body-
 //      wide path toward the goal free for min(goal distance, leave_clear).
 // The layer sits above OA: it claims 1 while it follows, so OA and DTG get nothing. Below OA it
@@ -62,7 +62,8 @@ bool goal_path_free(const Perception& in, double radius, double clear);
 class Escape final : public Behaviour {
  public:
   // follow_range (m): step 3's look-ahead, OA's d_safe; stop_range (m): the radius of its body-wide
-  // paths, OA's d_stop (body radius plus stop margin); body_radius (m): theirs when none so wide is free.
+  // paths, OA's d_stop (body radius plus stop margin); body_radius (m): their radius where no path
+  // that wide is free (step 3).
   Escape(const EscapeParams& params, double follow_range, double stop_range, double body_radius)
       : params_(params), follow_range_(follow_range), stop_range_(stop_range), body_radius_(body_radius) {}
   std::string_view name() const override { return "escape"; }
