@@ -237,7 +237,6 @@ TEST(Escape, PinnedWithinTheStopMarginFollowsOnABodyWidePath) {
   EXPECT_EQ(claims(kStop), 0.0);
 }
 
-// Only smc stacks it, and only when enabled: escape, OA, DTG in that order.
 // Step 1's return test, on robots that make no progress toward a goal far behind a wall: one held
 // still (pinned) and one on a loop start to follow; one that drives down a corridor and back, and
 // one on a long straight detour, do not.
@@ -282,6 +281,7 @@ TEST(Escape, StartsOnlyOnceTheRobotHasComeBackTheSameWay) {
   EXPECT_GT(first_claim([](double t) { return Pose2{0.3 * t - 9.0, 0.0, 0.0}; }), 0.0);
 }
 
+// Only smc stacks it, and only when enabled: escape, OA, DTG in that order.
 TEST(Escape, StackedAboveOaInSmcOnly) {
   const RobotConfig robot;
   for (ControllerKind kind : {ControllerKind::Smc, ControllerKind::PaperLiteral}) {
