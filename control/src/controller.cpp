@@ -86,6 +86,7 @@ void validate(const ControllerParams& p, const RobotConfig& r) {
   non_negative("escape.progress", p.escape.progress);
   positive("escape.sweep_time", p.escape.sweep_time);
   positive("escape.leave_clear", p.escape.leave_clear);
+  non_negative("escape.leave_progress", p.escape.leave_progress);
   non_negative("escape.return_radius", p.escape.return_radius);
   require(p.escape.return_radius == 0.0 || p.escape.stall_time < Escape::kTrailSpan, "escape.stall_time",
           "must be shorter than the escape's 64 s trail while escape_return_radius is positive", p.escape.stall_time);

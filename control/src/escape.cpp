@@ -75,7 +75,7 @@ BehaviourOutput Escape::step(const Perception& in) {
     t_best_ = in.t;
   }
   if (following_) {
-    if (d < d_enter_ - params_.progress && goal_path_free(in, stop_range_, params_.leave_clear)) {  // step 4
+    if (d < d_enter_ - params_.leave_progress && goal_path_free(in, stop_range_, params_.leave_clear)) {  // step 4
       following_ = false;
       best_ = std::min(best_, d);
       t_best_ = in.t;

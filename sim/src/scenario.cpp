@@ -174,6 +174,7 @@ constexpr std::pair<std::string_view, std::string_view> kControllerKeys[] = {
     {"escape.progress", "escape_progress"},
     {"escape.sweep_time", "escape_sweep_time"},
     {"escape.leave_clear", "escape_leave_clear"},
+    {"escape.leave_progress", "escape_leave_progress"},
     {"escape.return_radius", "escape_return_radius"},
     {"ttc.horizon", "ttc_horizon"},
     {"ttc.pass_bias", "ttc_pass_bias_deg"},
@@ -246,6 +247,7 @@ control::ControllerParams read_controller_params(core::MapReader& r, control::Co
   p.escape.progress = r.non_negative("escape_progress", p.escape.progress);
   p.escape.sweep_time = r.positive("escape_sweep_time", p.escape.sweep_time);
   p.escape.leave_clear = r.positive("escape_leave_clear", p.escape.leave_clear);
+  p.escape.leave_progress = r.non_negative("escape_leave_progress", p.escape.leave_progress);
   p.escape.return_radius = r.non_negative("escape_return_radius", p.escape.return_radius);
   p.ttc.enabled = r.boolean("ttc", p.ttc.enabled);
   p.ttc.horizon = r.positive("ttc_horizon", p.ttc.horizon);
@@ -328,6 +330,7 @@ std::string robots_yaml(const Scenario& sc, const YAML::Node& vision) {
   num(out, "escape_progress", c.escape.progress);
   num(out, "escape_sweep_time", c.escape.sweep_time);
   num(out, "escape_leave_clear", c.escape.leave_clear);
+  num(out, "escape_leave_progress", c.escape.leave_progress);
   num(out, "escape_return_radius", c.escape.return_radius);
   out << YAML::Key << "ttc" << YAML::Value << c.ttc.enabled;
   num(out, "ttc_horizon", c.ttc.horizon);

@@ -194,6 +194,31 @@ TEST(Escape, StartsAfterTheStallFlipsSideByDoublingSweepsAndLeavesOnProgress) {
   EXPECT_EQ(esc.step(through.p).claim, 0.0);
 }
 
+// Step 4's leave_progress: 0.1 m closer than where the escape began, with a free path toward the
+// goal, ends it only when leave_progress is below 0.1 m (0: any closer).
+TEST(Escape, LeavesOnceCloserByLeaveProgress) {
+  auto claim_closer = [](double leave_progress) {
+    EscapeParams params;
+    params.stall_time = 1.0;
+    params.return_radius = 0.0;
+    params.leave_progress = leave_progress;
+    Escape esc(params, kFollow, kStop, kBody);
+    const std::vector<RangeReading> wall{{0.0, 0.35, true}, {-0.4, 0.38, true}, {0.4, 0.38, true}};
+    for (int k = 0; k <= 60; ++k) {  // 1.2 s held before the wall: the escape starts at 1 s
+      Scene s(0, 0, 0, {3, 0.2}, wall);
+      s.p.t = 0.02 * k;
+      esc.step(s.p);
+    }
+    EXPECT_NE(esc.side(), 0);
+    Scene closer(0.1, 0.0, 0, {3, 0.2}, {{-std::numbers::pi / 2.0, 0.4, true}});
+    closer.p.t = 1.22;
+    return esc.step(closer.p).claim;
+  };
+  EXPECT_EQ(claim_closer(0.2), 1.0);
+  EXPECT_EQ(claim_closer(0.05), 0.0);
+  EXPECT_EQ(claim_closer(0.0), 0.0);
+}
+
 TEST(Escape, ClaimsNothingWhileTheRobotProgresses) {
   EscapeParams params;
   params.enabled = true;

@@ -21,8 +21,8 @@
 //      on it and then runs parallel; at a wall's end it turns round the end; in clutter it takes
 //      the gap nearest the followed side. With no hit on that side within twice follow_range (the
 //      boundary was a robot that went away) or no free heading at all, the escape ends.
-//   4. Leaving: closer to the goal by `progress` than where the escape began and a straight, body-
-//      wide path toward the goal free for min(goal distance, leave_clear).
+//   4. Leaving: closer to the goal by `leave_progress` than where the escape began and a straight,
+//      body-wide path toward the goal free for min(goal distance, leave_clear).
 // The layer sits above OA: it claims 1 while it follows, so OA and DTG get nothing. Below OA it
 // never got a share where robots get pinned, within d_stop, where OA's claim is 1 (BARN world 78).
 // The speed governor (speed_governor.hpp) still caps the forward speed by the free distance.
@@ -41,6 +41,9 @@ struct EscapeParams {
   double progress = 0.2;      // m, what counts as progress toward the goal
   double sweep_time = 8.0;    // s, the first sweep along the boundary before the side flips (step 2)
   double leave_clear = 1.0;   // m, step 4's free path toward the goal
+  // m, step 4's progress; 0: leave wherever closer than where the escape began (opt-in,
+  // datasets/barn/escape-leave-any.yaml: measured 2026-12-24, README).
+  double leave_progress = 0.2;
   // m, step 1's test of having come back; 0: off (no progress alone). With it, stall_time must be
   // shorter than the trail (Escape::kTrailSpan).
   double return_radius = 0.25;
