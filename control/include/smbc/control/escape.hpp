@@ -38,7 +38,7 @@ namespace smbc::control {
 struct EscapeParams {
   bool enabled = true;
   double stall_time = 15.0;   // s without progress before an escape
-  double progress = 0.2;      // m, what counts as progress toward the goal
+  double progress = 0.2;      // m, what counts as progress toward the goal (step 1)
   double sweep_time = 8.0;    // s, the first sweep along the boundary before the side flips (step 2)
   double leave_clear = 1.0;   // m, step 4's free path toward the goal
   // m, step 4's progress; 0: leave wherever closer than where the escape began (opt-in,
