@@ -726,7 +726,7 @@ TEST(RobotsYaml, EveryFieldReadsBackWithAwkwardNames) {
     c.nearest_obstacle = trial % 3 == 1;
     c.nearest_fade = u(0, 0.5);
     c.governor = {trial % 2 == 1, u(0, 0.1), u(0, 0.01), u(0, 0.2), u(0.1, 1.0)};
-    c.escape = {trial % 3 == 1, u(1, 30), u(0, 0.5), u(1, 20), u(0.1, 3), u(0, 1)};
+    c.escape = {trial % 3 == 1, u(1, 30), u(0, 0.5), u(1, 20), u(0.1, 3), u(0, 0.5), u(0, 1)};
     c.ttc = {trial % 3 == 2, u(0.5, 10), u(0, 0.5), u(0, 0.8), u(0, 0.2)};
     c.dtg.k_att = u(0.1, 3);
     c.dtg.d_r = u(0, 5);
@@ -796,6 +796,7 @@ TEST(RobotsYaml, EveryFieldReadsBackWithAwkwardNames) {
     EXPECT_EQ(b.escape.progress, c.escape.progress);
     EXPECT_EQ(b.escape.sweep_time, c.escape.sweep_time);
     EXPECT_EQ(b.escape.leave_clear, c.escape.leave_clear);
+    EXPECT_EQ(b.escape.leave_progress, c.escape.leave_progress);
     EXPECT_EQ(b.escape.return_radius, c.escape.return_radius);
     EXPECT_EQ(b.ttc.enabled, c.ttc.enabled);
     EXPECT_EQ(b.ttc.horizon, c.ttc.horizon);

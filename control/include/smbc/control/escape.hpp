@@ -41,9 +41,9 @@ struct EscapeParams {
   double progress = 0.2;      // m, what counts as progress toward the goal (step 1)
   double sweep_time = 8.0;    // s, the first sweep along the boundary before the side flips (step 2)
   double leave_clear = 1.0;   // m, step 4's free path toward the goal
-  // m, step 4's progress; 0: leave wherever closer than where the escape began (opt-in,
-  // datasets/barn/escape-leave-any.yaml: measured 2026-12-24, README).
-  double leave_progress = 0.2;
+  // m, step 4's progress; 0: leave wherever closer than where the escape began (the default since
+  // 2026-12-24: no suite episode lost on seeds 1-5 against 0.2, README).
+  double leave_progress = 0.0;
   // m, step 1's test of having come back; 0: off (no progress alone). With it, stall_time must be
   // shorter than the trail (Escape::kTrailSpan).
   double return_radius = 0.25;
