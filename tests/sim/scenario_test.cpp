@@ -725,9 +725,13 @@ TEST(RobotsYaml, EveryFieldReadsBackWithAwkwardNames) {
     c.goal_mask = trial % 2 == 0;
     c.nearest_obstacle = trial % 3 == 1;
     c.nearest_fade = u(0, 0.5);
-    c.governor = {trial % 2 == 1, u(0, 0.1), u(0, 0.01), u(0, 0.2), u(0.1, 1.0)};
-    c.escape = {trial % 3 == 1, u(1, 30), u(0, 0.5), u(1, 20), u(0.1, 3), u(0, 0.5), u(0, 1)};
-    c.ttc = {trial % 3 == 2, u(0.5, 10), u(0, 0.5), u(0, 0.8), u(0, 0.2)};
+    // Named, so that a field added to a struct cannot shift the values onto its neighbours.
+    c.governor = {.enabled = trial % 2 == 1, .margin = u(0, 0.1), .inner_margin = u(0, 0.01),
+                  .latency = u(0, 0.2), .brake_share = u(0.1, 1.0)};
+    c.escape = {.enabled = trial % 3 == 1, .stall_time = u(1, 30), .progress = u(0, 0.5), .sweep_time = u(1, 20),
+                .leave_clear = u(0.1, 3), .leave_progress = u(0, 0.5), .return_radius = u(0, 1)};
+    c.ttc = {.enabled = trial % 3 == 2, .horizon = u(0.5, 10), .pass_bias = u(0, 0.5), .hysteresis = u(0, 0.8),
+             .margin = u(0, 0.2)};
     c.dtg.k_att = u(0.1, 3);
     c.dtg.d_r = u(0, 5);
     c.dtg.d_phi = u(0, 5);
